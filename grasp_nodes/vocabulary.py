@@ -1,0 +1,76 @@
+"""The category/part vocabulary shared by the object library, parser and grounding.
+
+Loaded from config/vocabulary.yaml; see that file for the schema.
+"""
+from __future__ import annotations
+
+import functools
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import yaml
+
+from .paths import config_dir
+
+
+@dataclass(frozen=True)
+class Category:
+    name: str
+    parts: tuple[str, ...]          # index = part label
+    repeated: tuple[str, ...] = ()
+    synonyms: tuple[str, ...] = ()
+    large: bool = False
+    default_part: str | None = None
+
+    def part_index(self, part: str) -> int:
+        return self.parts.index(part)
+
+
+@dataclass(frozen=True)
+class Vocabulary:
+    categories: dict[str, Category]
+    part_synonyms: dict[str, tuple[str, ...]]
+    colours: tuple[str, ...] = field(default=())
+
+    @property
+    def category_names(self) -> tuple[str, ...]:
+        return tuple(self.categories)
+
+    @property
+    def part_names(self) -> tuple[str, ...]:
+        return tuple(self.part_synonyms)
+
+
+def parse_vocabulary(data: dict) -> Vocabulary:
+    """Build and validate a Vocabulary from the YAML structure; raises ValueError."""
+    if not isinstance(data, dict) or "categories" not in data or "parts" not in data:
+        raise ValueError("vocabulary needs top-level 'categories' and 'parts'")
+    parts = {}
+    for name, spec in data["parts"].items():
+        syn = tuple((spec or {}).get("synonyms", [])) or (name,)
+        parts[str(name)] = syn
+    cats = {}
+    for name, spec in data["categories"].items():
+        cparts = tuple(spec.get("parts", []))
+        if not cparts:
+            raise ValueError(f"category {name!r} has no parts")
+        for p in cparts:
+            if p not in parts:
+                raise ValueError(f"category {name!r} uses part {p!r} missing from 'parts'")
+        rep = tuple(spec.get("repeated", []))
+        dp = spec.get("default_part")
+        if dp is not None and dp not in cparts:
+            raise ValueError(f"category {name!r}: default_part {dp!r} is not one of its parts")
+        for r in rep:
+            if r not in cparts:
+                raise ValueError(f"category {name!r}: repeated part {r!r} is not one of its parts")
+        cats[str(name)] = Category(str(name), cparts, rep, tuple(spec.get("synonyms", [name])),
+                                   bool(spec.get("large", False)), dp)
+    return Vocabulary(cats, parts, tuple(data.get("colours", [])))
+
+
+@functools.lru_cache(maxsize=8)
+def load_vocabulary(path: str | None = None) -> Vocabulary:
+    p = Path(path) if path else config_dir() / "vocabulary.yaml"
+    with open(p, encoding="utf-8") as fh:
+        return parse_vocabulary(yaml.safe_load(fh))

@@ -1,0 +1,83 @@
+#!/usr/bin/env bash
+# One idempotent set-up for a fresh Debian 12 machine: apt packages, the venv with pinned
+# requirements, the CMake path fix for the ROS wheels, the grasp_msgs build into the venv,
+# and an editable install of grasp_nodes. A second run only checks stamps (a few seconds).
+set -euo pipefail
+ROOT=$(cd "$(dirname "$0")/.." && pwd)
+VENV=${GRASP_NODES_VENV:-$ROOT/.venv}
+PY=${PYTHON:-python3.11}
+cd "$ROOT"
+log() { echo "[setup] $*"; }
+hash_of() { cat "$@" | sha256sum | cut -c1-16; }
+
+# 1. Debian packages (open3d needs libusb; cmake/g++ build msg_defs).
+need=()
+for p in libusb-1.0-0 cmake g++ make; do dpkg -s "$p" >/dev/null 2>&1 || need+=("$p"); done
+if ((${#need[@]})); then
+  log "apt-get install ${need[*]}"
+  export DEBIAN_FRONTEND=noninteractive
+  apt-get update -qq && apt-get install -y -qq "${need[@]}" >/dev/null
+fi
+
+# 2. venv + pinned requirements (re-installed only when requirements.txt changes).
+if [[ ! -x $VENV/bin/python ]]; then
+  command -v "$PY" >/dev/null || PY=python3
+  log "creating $VENV"
+  "$PY" -m venv "$VENV"
+fi
+req_hash=$(hash_of requirements.txt)
+if [[ "$(cat "$VENV/.req-hash" 2>/dev/null)" != "$req_hash" ]]; then
+  log "pip install -r requirements.txt"
+  "$VENV/bin/pip" install -q --upgrade pip
+  "$VENV/bin/pip" install -q -r requirements.txt
+  rm -f "$VENV/.cmake-fixed" "$VENV/.msgs-hash"
+  echo "$req_hash" > "$VENV/.req-hash"
+fi
+
+# 3. The wheels' CMake exports name the wheel builder's python/numpy include dirs: point them here.
+if [[ ! -f $VENV/.cmake-fixed ]]; then
+  log "rewriting wheel build paths in $VENV/share/**/*.cmake"
+  "$VENV/bin/python" - "$VENV" <<'PYEOF'
+import pathlib, sys, sysconfig, numpy
+venv = pathlib.Path(sys.argv[1])
+py_inc = sysconfig.get_paths()["include"]
+np_inc = numpy.get_include()
+n = 0
+for f in (venv / "share").rglob("*.cmake"):
+    t = f.read_text(errors="surrogateescape")
+    if "/opt/python/cp311-cp311" not in t:
+        continue
+    import re
+    t2 = re.sub(r"/opt/python/cp311-cp311/lib/python3\.11/site-packages/numpy/(_core|core)/include", np_inc, t)
+    t2 = t2.replace("/opt/python/cp311-cp311/include/python3.11", py_inc)
+    if t2 != t:
+        f.write_text(t2, errors="surrogateescape"); n += 1
+print(f"[setup] fixed {n} cmake files")
+PYEOF
+  touch "$VENV/.cmake-fixed"
+fi
+
+# 4. grasp_msgs into the venv prefix (typesupport libs land on the path: no sourcing needed).
+msgs_hash=$(hash_of msg_defs/CMakeLists.txt msg_defs/package.xml msg_defs/msg/* msg_defs/srv/*)
+if [[ "$(cat "$VENV/.msgs-hash" 2>/dev/null)" != "$msgs_hash" ]] || ! "$VENV/bin/python" -c "import grasp_msgs.srv" 2>/dev/null; then
+  log "building grasp_msgs"
+  export AMENT_PREFIX_PATH=$VENV CMAKE_PREFIX_PATH=$VENV VIRTUAL_ENV=$VENV PATH=$VENV/bin:$PATH
+  bdir=$ROOT/build/grasp_msgs
+  rm -rf "$bdir"; mkdir -p "$bdir"
+  cmake -S msg_defs -B "$bdir" -DCMAKE_INSTALL_PREFIX="$VENV" -DBUILD_TESTING=OFF \
+        -DPython3_EXECUTABLE="$VENV/bin/python" -DCMAKE_BUILD_TYPE=Release >"$bdir.log" 2>&1 \
+    || { tail -40 "$bdir.log"; exit 1; }
+  cmake --build "$bdir" -j2 >>"$bdir.log" 2>&1 || { tail -40 "$bdir.log"; exit 1; }
+  cmake --install "$bdir" >>"$bdir.log" 2>&1 || { tail -40 "$bdir.log"; exit 1; }
+  "$VENV/bin/python" -c "from grasp_msgs.srv import PlanGrasp" || { echo "grasp_msgs import failed"; exit 1; }
+  echo "$msgs_hash" > "$VENV/.msgs-hash"
+fi
+
+# 5. grasp_nodes itself, editable.
+if ! "$VENV/bin/python" -c "import grasp_nodes, importlib.metadata as m; m.version('grasp_nodes')" 2>/dev/null \
+   || [[ setup.py -nt $VENV/.pkg-stamp || setup.cfg -nt $VENV/.pkg-stamp ]]; then
+  log "pip install -e ."
+  "$VENV/bin/pip" install -q --no-deps --no-build-isolation -e . >/dev/null
+  touch "$VENV/.pkg-stamp"
+fi
+log "ok ($VENV)"

@@ -1,0 +1,35 @@
+"""ament_python package grasp_nodes (installs executables to lib/grasp_nodes for `ros2 run`)."""
+from glob import glob
+
+from setuptools import find_packages, setup
+
+PACKAGE = "grasp_nodes"
+# One executable per node of the graph (shared/DESIGN.md); added as the nodes arrive.
+NODES = [
+    "instruction_parser",
+    "bag_player",
+    "scene_recorder",
+]
+
+setup(
+    name=PACKAGE,
+    version="0.1.0",
+    packages=find_packages(include=[PACKAGE, f"{PACKAGE}.*"]),
+    data_files=[
+        ("share/ament_index/resource_index/packages", [f"resource/{PACKAGE}"]),
+        (f"share/{PACKAGE}", ["package.xml"]),
+        (f"share/{PACKAGE}/config", glob("config/*.yaml")),
+        (f"share/{PACKAGE}/config/grippers", glob("config/grippers/*.yaml")),
+        (f"share/{PACKAGE}/launch", glob("launch/*.py")),
+    ],
+    install_requires=["setuptools"],
+    zip_safe=True,
+    maintainer="grasp_nodes maintainers",
+    maintainer_email="grasp-nodes@example.com",
+    description="Open-vocabulary, part-constrained grasping for a dual-arm ROS 2 cell.",
+    license="Apache-2.0",
+    entry_points={
+        "console_scripts": [f"{n} = {PACKAGE}.nodes.{n}:main" for n in NODES]
+        + ["grasp-nodes = grasp_nodes.cli:main"],
+    },
+)
