@@ -1,0 +1,164 @@
+"""bag_player: replay a rosbag2 MCAP scene bag with its original timing.
+
+Parameters: bag_path, rate, loop, start_offset_s, topics, wait_for_subscribers,
+wait_timeout_s, exit_when_done. Sensor topics use sensor-data QoS; the camera extrinsic and the
+instruction are latched (RELIABLE + TRANSIENT_LOCAL). An unreadable bag is logged (to /rosout)
+as one clear error and the process exits with code 3.
+"""
+from __future__ import annotations
+
+import threading
+import time
+from dataclasses import dataclass
+
+import rclpy
+from rclpy.node import Node
+
+from ..bags import BagError, BagReader
+from ..bags.scenebag import msg_class
+from .common import LATCHED_QOS, SENSOR_QOS, ConfigError, declare, run
+
+LATCHED_TYPES = {"geometry_msgs/msg/TransformStamped", "std_msgs/msg/String", "sensor_msgs/msg/CameraInfo"}
+EXIT_BAD_BAG = 3
+
+
+@dataclass(frozen=True)
+class PlayerConfig:
+    bag_path: str
+    rate: float
+    loop: bool
+    start_offset_s: float
+    topics: tuple[str, ...]
+    wait_for_subscribers: int
+    wait_timeout_s: float
+    exit_when_done: bool
+
+    def validate(self) -> "PlayerConfig":
+        if not self.bag_path:
+            raise ConfigError("bag_path is required")
+        if not self.rate > 0:
+            raise ConfigError(f"rate must be > 0, got {self.rate}")
+        if self.start_offset_s < 0:
+            raise ConfigError(f"start_offset_s must be >= 0, got {self.start_offset_s}")
+        if self.wait_for_subscribers < 0:
+            raise ConfigError("wait_for_subscribers must be >= 0")
+        return self
+
+
+class BagPlayer(Node):
+    def __init__(self, **kwargs):
+        super().__init__("bag_player", **kwargs)
+        self.cfg = PlayerConfig(
+            bag_path=declare(self, "bag_path", "", "rosbag2 folder (or .mcap file) to replay", read_only=True),
+            rate=declare(self, "rate", 1.0, "playback rate factor (2.0 = twice as fast)", float_range=(0.01, 100.0)),
+            loop=declare(self, "loop", False, "restart from the beginning at the end"),
+            start_offset_s=declare(self, "start_offset_s", 0.0, "skip this many seconds from the bag start",
+                                   float_range=(0.0, 1e6)),
+            topics=tuple(declare(self, "topics", [""], "topics to play (empty = all)") or ()),
+            wait_for_subscribers=declare(self, "wait_for_subscribers", 0,
+                                         "wait until every topic has this many subscribers", int_range=(0, 100)),
+            wait_timeout_s=declare(self, "wait_timeout_s", 10.0, "how long to wait for subscribers",
+                                   float_range=(0.0, 3600.0)),
+            exit_when_done=declare(self, "exit_when_done", True, "shut down when playback ends"),
+        ).validate()
+        self.exit_code = 0
+        self.played = 0
+        self._stop = threading.Event()
+        try:
+            self.reader = BagReader(self.cfg.bag_path)
+        except BagError as e:
+            self.get_logger().error(f"cannot play bag: {e}")
+            self.exit_code = EXIT_BAD_BAG
+            self.reader = None
+            self._thread = threading.Thread(target=self._shutdown_soon, daemon=True)
+            self._thread.start()
+            return
+        wanted = [t for t in self.cfg.topics if t]
+        missing = [t for t in wanted if t not in self.reader.topics]
+        if missing:
+            self.get_logger().error(f"cannot play bag: no topic(s) {', '.join(missing)} in {self.cfg.bag_path}")
+            self.exit_code = EXIT_BAD_BAG
+            self._thread = threading.Thread(target=self._shutdown_soon, daemon=True)
+            self._thread.start()
+            return
+        self.topic_names = wanted or sorted(self.reader.topics)
+        self.pubs = {}
+        for t in self.topic_names:
+            typ = self.reader.topics[t].type
+            try:
+                cls = msg_class(typ)
+            except BagError as e:
+                self.get_logger().error(f"cannot play bag: {e}")
+                self.exit_code = EXIT_BAD_BAG
+                self._thread = threading.Thread(target=self._shutdown_soon, daemon=True)
+                self._thread.start()
+                return
+            self.pubs[t] = self.create_publisher(cls, t, LATCHED_QOS if typ in LATCHED_TYPES else SENSOR_QOS)
+        self.get_logger().info(
+            f"playing {self.cfg.bag_path}: {self.reader.message_count} messages on {len(self.pubs)} topics, "
+            f"rate {self.cfg.rate}, loop {self.cfg.loop}, offset {self.cfg.start_offset_s} s")
+        self._thread = threading.Thread(target=self._play, daemon=True)
+        self._thread.start()
+
+    def _shutdown_soon(self):
+        time.sleep(0.2)  # let the error reach /rosout
+        rclpy.try_shutdown(context=self.context)
+
+    def _wait_subscribers(self) -> None:
+        n = self.cfg.wait_for_subscribers
+        if n == 0:
+            return
+        deadline = time.monotonic() + self.cfg.wait_timeout_s
+        while time.monotonic() < deadline and not self._stop.is_set():
+            if all(p.get_subscription_count() >= n for p in self.pubs.values()):
+                return
+            time.sleep(0.02)
+        self.get_logger().warning(f"not every topic has {n} subscriber(s) after {self.cfg.wait_timeout_s} s; playing")
+
+    def _play(self) -> None:
+        try:
+            self._wait_subscribers()
+            while not self._stop.is_set():
+                self._play_once()
+                if not self.cfg.loop:
+                    break
+        except BagError as e:
+            self.get_logger().error(f"playback failed: {e}")
+            self.exit_code = EXIT_BAD_BAG
+        except Exception as e:  # noqa: BLE001 - context shut down under us
+            if self.context.ok():
+                self.get_logger().error(f"playback failed: {e}")
+                self.exit_code = 1
+        self.get_logger().info(f"playback finished: {self.played} messages published")
+        if self.cfg.exit_when_done:
+            time.sleep(0.3)  # let the last (best-effort) samples leave before the participant goes
+            rclpy.try_shutdown(context=self.context)
+
+    def _play_once(self) -> None:
+        t_bag0 = None
+        t_wall0 = time.monotonic()
+        offset_ns = int(self.cfg.start_offset_s * 1e9)
+        for m in self.reader.messages(self.topic_names):
+            if self._stop.is_set() or not self.context.ok():
+                return
+            if t_bag0 is None:
+                t_bag0 = m.log_time_ns + offset_ns
+            if m.log_time_ns < t_bag0:
+                continue
+            due = t_wall0 + (m.log_time_ns - t_bag0) / 1e9 / self.cfg.rate
+            while (delay := due - time.monotonic()) > 0:
+                if self._stop.wait(min(delay, 0.05)):
+                    return
+            self.pubs[m.topic].publish(m.data)
+            self.played += 1
+
+    def close(self) -> None:
+        self._stop.set()
+
+
+def main(args=None):
+    raise SystemExit(run(BagPlayer, args=args))
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,30 @@
+"""Shared fixtures and helpers for all four test tiers (unit, node, graph, bag replay)."""
+from __future__ import annotations
+
+import itertools
+import os
+import sys
+from pathlib import Path
+
+import pytest
+
+ROOT = Path(__file__).resolve().parents[1]
+sys.path.insert(0, str(ROOT / "test"))
+
+os.environ.setdefault("HF_HUB_OFFLINE", "1")
+os.environ.setdefault("TRANSFORMERS_OFFLINE", "1")
+os.environ["ROS_AUTOMATIC_DISCOVERY_RANGE"] = "LOCALHOST"
+os.environ["FASTRTPS_DEFAULT_PROFILES_FILE"] = str(ROOT / "config" / "dds" / "fastdds_localhost.xml")
+
+from rosharness import ros_domain_ids  # noqa: E402
+
+
+@pytest.fixture
+def domain_id() -> int:
+    """A ROS_DOMAIN_ID unique to this test (and to this pytest process)."""
+    return next(ros_domain_ids)
+
+
+@pytest.fixture(scope="session")
+def root() -> Path:
+    return ROOT
