@@ -53,7 +53,8 @@ class Proc:
                                   start_new_session=True)
 
     def output(self) -> str:
-        self._fh.flush()
+        if not self._fh.closed:
+            self._fh.flush()
         return self.log.read_text(errors="replace")
 
     def wait_output(self, text: str, timeout: float = 20.0) -> str:

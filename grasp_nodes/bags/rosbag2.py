@@ -19,6 +19,8 @@ from typing import Iterator
 import yaml
 from mcap.exceptions import McapError
 from mcap.reader import make_reader
+from mcap.records import Channel, Message, Schema
+from mcap.stream_reader import StreamReader
 from mcap.writer import CompressionType, Writer
 
 METADATA_VERSION = 9
@@ -327,10 +329,17 @@ class BagReader:
     def _iter_file(f: Path, topics, linear: bool = False):
         with open(f, "rb") as fh:
             if linear:
-                from mcap.reader import NonSeekingReader
-                reader = NonSeekingReader(fh)
-                for item in reader.iter_messages(topics=topics):
-                    yield item
+                # Record by record, so a truncated tail still yields every complete chunk before it.
+                schemas, channels = {}, {}
+                for rec in StreamReader(fh, skip_magic=False).records:
+                    if isinstance(rec, Schema):
+                        schemas[rec.id] = rec
+                    elif isinstance(rec, Channel):
+                        channels[rec.id] = rec
+                    elif isinstance(rec, Message):
+                        ch = channels.get(rec.channel_id)
+                        if ch is not None and (topics is None or ch.topic in topics):
+                            yield schemas.get(ch.schema_id), ch, rec
                 return
             reader = make_reader(fh)
             yield from reader.iter_messages(topics=topics, log_time_order=True)

@@ -36,7 +36,10 @@ class InstallLayout:
 
 @pytest.fixture(scope="session")
 def install_layout(tmp_path_factory) -> InstallLayout:
-    base = tmp_path_factory.mktemp("colcon")
+    # GRASP_NODES_TEST_INSTALL=<dir> reuses (or creates) a build there: a local speed-up only.
+    keep = os.environ.get("GRASP_NODES_TEST_INSTALL")
+    base = Path(keep) if keep else tmp_path_factory.mktemp("colcon")
+    base.mkdir(parents=True, exist_ok=True)
     env = dict(os.environ, AMENT_PREFIX_PATH=str(VENV), CMAKE_PREFIX_PATH=str(VENV),
                PATH=f"{VENV / 'bin'}{os.pathsep}{os.environ['PATH']}")
     cmd = [str(VENV / "bin" / "colcon"), "--log-base", str(base / "log"), "build",

@@ -1,0 +1,111 @@
+"""Parser benchmark: accuracy per field and latency on benchmarks/data/instructions.yaml.
+
+Fields are scored as follows: object and status on every instruction; parts, mode and arm
+only where a SUCCESS is expected (their payload is meaningless otherwise); all_fields_acc
+requires every applicable field to match.  Latency: one full warm-up pass (loads MiniLM and
+fills the phrase cache), then ``cold_*`` = the first timed pass with a fresh phrase cache
+(only the vocabulary index kept) and ``median_ms``/``p90_ms`` = a second pass (steady state).
+"""
+from __future__ import annotations
+
+import os
+import statistics
+import time
+
+import yaml
+
+from ..paths import project_root
+
+DATA = "benchmarks/data/instructions.yaml"
+
+
+def load_set(path=None) -> list[dict]:
+    p = path or (project_root() / DATA)
+    with open(p, encoding="utf-8") as fh:
+        return yaml.safe_load(fh)["instructions"]
+
+
+def score(item: dict, r) -> dict[str, bool]:
+    d = r.to_json_dict()
+    ok = {"object": d["object"] == (item["object"] or ""), "status": d["status"] == item["status"]}
+    if item["status"] == "SUCCESS":
+        ok["parts"] = d["parts"] == list(item["parts"])
+        ok["mode"] = d["mode"] == item["mode"]
+        ok["arm"] = d["arm"] == item["arm"]
+    for k, v in (item.get("attributes") or {}).items():
+        ok[f"attr_{k}"] = d["attributes"].get(k) == v
+    return ok
+
+
+def _acc(rows, field):
+    vals = [r[field] for r in rows if field in r]
+    return round(sum(vals) / len(vals), 4) if vals else None
+
+
+def _pct(xs, q):
+    xs = sorted(xs)
+    return xs[min(len(xs) - 1, int(round(q * (len(xs) - 1))))]
+
+
+def evaluate(parser, items: list[dict]) -> tuple[dict, list[dict]]:
+    rows, fails = [], []
+    for it in items:
+        r = parser.parse(it["text"])
+        ok = score(it, r)
+        core = [v for k, v in ok.items() if not k.startswith("attr_")]
+        ok["all"] = all(core)
+        ok["split"] = it.get("split", "main")
+        rows.append(ok)
+        if not ok["all"]:
+            fails.append({"text": it["text"], "expected": {k: it[k] for k in
+                          ("object", "parts", "mode", "arm", "status")}, "got": r.to_json_dict()})
+    out = {}
+    for f in ("object", "parts", "mode", "arm", "status"):
+        out[f"{f}_acc"] = _acc(rows, f)
+    out["all_fields_acc"] = _acc(rows, "all")
+    attr = [v for r in rows for k, v in r.items() if k.startswith("attr_")]
+    out["attributes_acc"] = round(sum(attr) / len(attr), 4) if attr else None
+    for split in ("main", "heldout"):
+        sub = [r for r in rows if r["split"] == split]
+        out[f"{split}_n"] = len(sub)
+        for f in ("object", "parts", "all"):
+            key = f"{split}_{'all_fields' if f == 'all' else f}_acc"
+            out[key] = _acc(sub, f)
+    return out, fails
+
+
+def run(quick: bool = False) -> dict:
+    import torch
+    torch.set_num_threads(1)
+    from ..parsing import EmbeddedParser
+    items = load_set()
+    if quick:
+        items = items[:60]
+    parser = EmbeddedParser()
+    t0 = time.perf_counter()
+    parser.warm_up()
+    warm_s = time.perf_counter() - t0
+    acc, fails = evaluate(parser, items)                 # pass 1 = warm-up + accuracy
+    emb = parser.embedder
+    emb._cache.clear()                                   # cold phrase cache, model loaded
+    cold = []
+    for it in items:
+        t = time.perf_counter()
+        parser.parse(it["text"])
+        cold.append((time.perf_counter() - t) * 1e3)
+    warm = []
+    for it in items:
+        t = time.perf_counter()
+        parser.parse(it["text"])
+        warm.append((time.perf_counter() - t) * 1e3)
+    res = {"n": len(items), **acc,
+           "median_ms": round(statistics.median(warm), 3), "p90_ms": round(_pct(warm, 0.9), 3),
+           "max_ms": round(max(warm), 3),
+           "cold_median_ms": round(statistics.median(cold), 3),
+           "cold_p90_ms": round(_pct(cold, 0.9), 3), "cold_max_ms": round(max(cold), 3),
+           "warm_up_s": round(warm_s, 2), "torch_threads": torch.get_num_threads(),
+           "n_failures": len(fails)}
+    if os.environ.get("GRASP_NODES_BENCH_VERBOSE"):     # print every miss with what came back
+        for f in fails:
+            print(f)
+    return res

@@ -1,0 +1,1 @@
+"""Grasp dataset generation: antipodal sampling labelled analytically and in simulation."""

@@ -1,0 +1,147 @@
+"""Grasp wrench space, force closure and the Ferrari-Canny epsilon quality.
+
+Contact model: each finger contact is a soft point contact with Coulomb friction ``mu``
+(linearised as an ``m``-sided pyramid, unit normal force per contact) plus torsional friction
+about the normal, ``gamma = 2/3 * mu * a`` for a pressure patch of radius ``a`` (the measured
+contact patch, at least ``min_patch_radius``: pads are compliant). Without torsion two point
+contacts can never resist a torque about the line joining them, so a parallel-jaw grasp
+would never be force-closed in 6D.
+
+Wrenches are ``[f, tau / L]`` with torques about ``center`` (object COM) scaled by a
+characteristic length ``L`` (object radius), so forces and torques are commensurate. The
+grasp wrench space is the convex hull of the union of all contacts' generators (the L1 GWS of
+Ferrari & Canny); epsilon is the radius of the largest origin-centred ball inside it,
+0 when the origin is not strictly inside (no force closure).
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+from scipy.spatial import ConvexHull, QhullError
+
+from .contacts import Contact, GraspContacts
+
+__all__ = ["friction_cone_edges", "contact_wrenches", "epsilon_quality", "force_closure",
+           "GraspQuality", "grasp_quality", "dual_grasp_quality", "contacts_to_arrays"]
+
+FC_EPS = 1e-6   # epsilon below this counts as no force closure (numerical zero)
+
+
+def _cross(a, b):
+    """a x b for (3,) or (...,3) arrays (faster than np.cross for small inputs)."""
+    a = np.asarray(a)
+    b = np.asarray(b)
+    return np.stack([a[..., 1] * b[..., 2] - a[..., 2] * b[..., 1],
+                     a[..., 2] * b[..., 0] - a[..., 0] * b[..., 2],
+                     a[..., 0] * b[..., 1] - a[..., 1] * b[..., 0]], axis=-1)
+
+
+def _tangents(n: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    a = np.array([1.0, 0, 0]) if abs(n[0]) < 0.9 else np.array([0, 1.0, 0])
+    t1 = _cross(n, a)
+    t1 = t1 / np.linalg.norm(t1)
+    return t1, _cross(n, t1)
+
+
+def friction_cone_edges(normal, mu: float, m: int = 8) -> np.ndarray:
+    """(m,3) edges of the friction pyramid around the inward ``normal`` (normal part = 1)."""
+    n = np.asarray(normal, float)
+    n = n / np.linalg.norm(n)
+    t1, t2 = _tangents(n)
+    th = 2 * np.pi * np.arange(m) / m
+    return n + mu * (np.cos(th)[:, None] * t1 + np.sin(th)[:, None] * t2)
+
+
+def contact_wrenches(points, normals, mu: float, center, char_length: float, m: int = 8,
+                     torsion=None) -> np.ndarray:
+    """Generators of the contacts' wrench cones, ``(K*(m + 2*soft), 6)``.
+
+    points, normals: (K,3), normals into the object. torsion: None (hard contacts) or (K,)
+    torsional friction coefficients gamma (m): adds ``[n, (p-c) x n / L +- gamma n / L]``.
+    """
+    P = np.asarray(points, float).reshape(-1, 3)
+    Nn = np.asarray(normals, float).reshape(-1, 3)
+    if len(P) != len(Nn):
+        raise ValueError("points and normals differ in length")
+    if not (np.all(np.isfinite(P)) and np.all(np.isfinite(Nn))):
+        raise ValueError("contact points/normals contain NaN")
+    if not mu >= 0 or not char_length > 0:
+        raise ValueError("mu must be >= 0 and char_length > 0")
+    c = np.asarray(center, float)
+    K = len(P)
+    if K == 0:
+        return np.zeros((0, 6))
+    Nn = Nn / np.linalg.norm(Nn, axis=1, keepdims=True)
+    r = P - c
+    th = 2 * np.pi * np.arange(m) / m
+    out = []
+    for k in range(K):
+        t1, t2 = _tangents(Nn[k])
+        f = Nn[k] + mu * (np.cos(th)[:, None] * t1 + np.sin(th)[:, None] * t2)     # (m,3)
+        out.append(np.hstack([f, _cross(r[k], f) / char_length]))
+        if torsion is not None and torsion[k] > 0:
+            tau = _cross(r[k], Nn[k]) / char_length
+            g = torsion[k] / char_length * Nn[k]
+            out.append(np.array([np.r_[Nn[k], tau + g], np.r_[Nn[k], tau - g]]))
+    return np.vstack(out)
+
+
+def epsilon_quality(wrenches: np.ndarray) -> float:
+    """Distance from the origin to the boundary of conv(wrenches); 0 if not strictly inside."""
+    W = np.asarray(wrenches, float)
+    if len(W) < 7 or np.linalg.matrix_rank(W, tol=1e-9) < 6:
+        return 0.0
+    try:
+        hull = ConvexHull(W)
+    except QhullError:
+        return 0.0
+    offs = hull.equations[:, -1]        # n . x + off <= 0 inside, |n| = 1
+    if np.any(offs >= -1e-12):
+        return 0.0
+    return float(-offs.max())
+
+
+def force_closure(wrenches: np.ndarray) -> bool:
+    return epsilon_quality(wrenches) > FC_EPS
+
+
+@dataclass(frozen=True)
+class GraspQuality:
+    force_closure: bool
+    epsilon: float
+    n_contacts: int
+
+
+def contacts_to_arrays(contacts, mu: float, min_patch_radius: float):
+    """(points (K,3), normals (K,3), gamma (K,)) of the non-None contacts."""
+    cs = [c for c in contacts if c is not None]
+    if not cs:
+        return np.zeros((0, 3)), np.zeros((0, 3)), np.zeros(0)
+    P = np.array([c.point for c in cs])
+    N = np.array([c.normal for c in cs])
+    g = np.array([2.0 / 3.0 * mu * max(c.patch_radius, min_patch_radius) for c in cs])
+    return P, N, g
+
+
+def _quality(contacts: list[Contact | None], mu, center, char_length, m, soft, min_patch_radius,
+             required: int) -> GraspQuality:
+    P, N, g = contacts_to_arrays(contacts, mu, min_patch_radius)
+    if len(P) < required:
+        return GraspQuality(False, 0.0, len(P))
+    W = contact_wrenches(P, N, mu, center, char_length, m, g if soft else None)
+    eps = epsilon_quality(W)
+    return GraspQuality(eps > FC_EPS, eps, len(P))
+
+
+def grasp_quality(contacts: GraspContacts, mu: float, center, char_length: float, m: int = 8,
+                  soft: bool = True, min_patch_radius: float = 2e-3) -> GraspQuality:
+    """Force closure and epsilon of a single parallel-jaw grasp (needs both contacts)."""
+    return _quality(list(contacts.contacts), mu, center, char_length, m, soft, min_patch_radius, 2)
+
+
+def dual_grasp_quality(a: GraspContacts, b: GraspContacts, mu: float, center, char_length: float,
+                       m: int = 8, soft: bool = True, min_patch_radius: float = 2e-3) -> GraspQuality:
+    """Force closure and epsilon of two grippers on one object (all four finger contacts)."""
+    return _quality(list(a.contacts) + list(b.contacts), mu, center, char_length, m, soft,
+                    min_patch_radius, 4)

@@ -1,0 +1,753 @@
+"""The offline default parser: a grammar/lexicon parser with sentence-embedding fallback.
+
+Pipeline (docs/parser.md has the worked rules):
+  validate -> tokenise/normalise -> spell-correct onto the lexicon -> arm/mode cues ->
+  lexicon mentions (objects, parts, colours) -> target object = the object of the grasp verb
+  (reference objects after prepositions, subordinate clauses and negations rank lower) ->
+  unresolved noun phrases embedded and matched against the vocabulary -> parts, attributes,
+  mode, arm, per-arm regions.
+The embedder is only called for the few words the lexicon did not resolve, and every phrase
+embedding is cached, so a typical call costs well under a millisecond.
+"""
+from __future__ import annotations
+
+import logging
+import time
+import unicodedata
+from dataclasses import dataclass, field
+
+from ..status import Status
+from ..vocabulary import Category, Vocabulary, load_vocabulary
+from . import lexicon as L
+from .embedding import CachedEmbedder, Embedder, MiniLMEmbedder, PhraseIndex
+from .result import ParseResult, failure, regions_for
+
+log = logging.getLogger(__name__)
+
+# Thresholds chosen by leave-one-out on the vocabulary's own synonyms plus 30 non-vocabulary
+# household objects (docs/parser.md, "Calibration"); the held-out evaluation split was not used.
+OBJECT_THRESHOLD = 0.65
+PART_THRESHOLD = 0.55
+# an unknown word ending in a category word ("stewpot") needs only this much similarity
+COMPOUND_THRESHOLD = 0.45
+
+_MODIFIER_SKIP = (L.DETERMINERS | L.FILLER_ADJ | L.PARTICLES | set(L.SIZE_WORDS)
+                  | set(L.POSITION_WORDS) | {"me", "us", "you", "both", "two", "pair", "one", "of"})
+_BOUNDARY_WORDS = frozenset({"and", "or", "then", "but", "after", "before", "once", "while",
+                             "when", "until", "so", "because"})
+
+
+@dataclass
+class Mention:
+    start: int
+    end: int                      # exclusive token index
+    surface: str
+    cats: tuple[str, ...] = ()
+    parts: tuple[str, ...] = ()
+    colour: str | None = None
+    plural: bool = False
+    corrected: bool = False
+
+    @property
+    def is_cat(self) -> bool:
+        return bool(self.cats)
+
+    @property
+    def is_part(self) -> bool:
+        return bool(self.parts)
+
+
+@dataclass
+class _Ctx:
+    text: str
+    raw: list[str]                # tokens as typed
+    toks: list[str]               # tokens after spelling correction
+    corrections: list[L.Correction] = field(default_factory=list)
+    consumed: set[int] = field(default_factory=set)   # tokens used by arm/position cues
+    notes: list[str] = field(default_factory=list)
+    confidence: float = 1.0
+
+
+class EmbeddedParser:
+    """Offline instruction parser; ``parse(text)`` never raises (bad input -> a status)."""
+
+    name = "embedded"
+
+    def __init__(self, vocabulary: Vocabulary | None = None, embedder: Embedder | None = None, *,
+                 object_threshold: float = OBJECT_THRESHOLD, part_threshold: float = PART_THRESHOLD,
+                 max_chars: int = 500, cache_dir=None, use_embeddings: bool = True):
+        if not 0.0 < object_threshold <= 1.0 or not 0.0 < part_threshold <= 1.0:
+            raise ValueError("similarity thresholds must lie in (0, 1]")
+        if max_chars < 1:
+            raise ValueError("max_chars must be positive")
+        self.vocab = vocabulary or load_vocabulary()
+        self.object_threshold = float(object_threshold)
+        self.part_threshold = float(part_threshold)
+        self.max_chars = int(max_chars)
+        self.use_embeddings = bool(use_embeddings)
+        self._raw_embedder = embedder
+        self._embedder: CachedEmbedder | None = None
+        self._cache_dir = cache_dir
+        self._cat_index: PhraseIndex | None = None
+        self._part_index: PhraseIndex | None = None
+        self._embed_error: str | None = None
+        self._build_lexicon()
+
+    # ------------------------------------------------------------------ set-up
+    def _build_lexicon(self):
+        v = self.vocab
+        table: dict[tuple[str, ...], dict] = {}
+
+        def add(phrase: str, kind: str, name: str):
+            toks = tuple(L.tokenise(phrase))
+            if not toks:
+                return
+            keys = {toks}
+            if len(toks) > 1:
+                keys.add(("".join(toks),))          # "tea cup" also as "teacup"
+            for k in keys:
+                e = table.setdefault(k, {"cats": [], "parts": [], "colour": None})
+                if kind == "colour":
+                    e["colour"] = name
+                elif name not in e[kind]:
+                    e[kind].append(name)
+
+        for cat in v.categories.values():
+            for s in (cat.name, *cat.synonyms):
+                add(s, "cats", cat.name)
+        for part, syns in v.part_synonyms.items():
+            for s in (part, *syns):
+                add(s, "parts", part)
+        for c in v.colours:
+            add(c, "colour", "grey" if c == "gray" else c)
+        self._table = table
+        self._max_n = max(len(k) for k in table)
+        cue_words = {w for ph in L.DUAL_PHRASES + L.SINGLE_PHRASES for w in ph}
+        targets = {w for k in table for w in k} | L.GRASP_VERBS | cue_words | set(L.ARM_NOUNS) \
+            | set(L.SIZE_WORDS) | set(L.POSITION_WORDS) | {"please", "could", "handles"}
+        self._function_words = (L.DETERMINERS | L.PRONOUNS | L.POLITE | L.RELATIONAL | L.NEGATORS
+                                | L.GRASP_VERBS | L.OTHER_VERBS | L.PARTICLES | cue_words
+                                | L.ARM_NOUNS | set(L.SIZE_WORDS) | set(L.POSITION_WORDS)
+                                | L.FILLER_ADJ | L.SUBORDINATORS | L.PART_PREPS | _BOUNDARY_WORDS)
+        self._dictionary = L.english_words() | self._function_words
+        priority = {w: 0 for k, e in table.items() if e["cats"] for w in k}
+        for k, e in table.items():
+            if e["parts"]:
+                for w in k:
+                    priority.setdefault(w, 1)
+        self._speller = L.SpellCorrector(targets, self._dictionary, priority)
+        self._cat_words = {k[0] for k, e in table.items() if e["cats"] and len(k) == 1}
+        self._part_words = {}
+        for k, e in table.items():
+            if e["parts"] and len(k) == 1:
+                for p in e["parts"]:
+                    self._part_words.setdefault(p, set()).add(k[0])
+
+    @property
+    def embedder(self) -> CachedEmbedder:
+        if self._embedder is None:
+            raw = self._raw_embedder if self._raw_embedder is not None else MiniLMEmbedder()
+            self._embedder = CachedEmbedder(raw, cache_dir=self._cache_dir)
+        return self._embedder
+
+    def _indices(self) -> tuple[PhraseIndex, PhraseIndex]:
+        if self._cat_index is None:
+            phrases, labels = [], []
+            for cat in self.vocab.categories.values():
+                for s in dict.fromkeys((cat.name, *cat.synonyms)):
+                    phrases.append(s)
+                    labels.append(cat.name)
+            pphr, plab = [], []
+            for part, syns in self.vocab.part_synonyms.items():
+                for s in dict.fromkeys((part, *syns)):
+                    pphr.append(s)
+                    plab.append(part)
+            self._cat_index = self.embedder.index(phrases, labels)
+            self._part_index = self.embedder.index(pphr, plab)
+        return self._cat_index, self._part_index
+
+    def warm_up(self) -> None:
+        """Load the embedder and the vocabulary embeddings now (a ROS node calls this at start)."""
+        if self.use_embeddings:
+            self._indices()
+            self.embedder.encode(["warm up"])
+
+    # ------------------------------------------------------------------ public
+    def parse(self, text) -> ParseResult:
+        try:
+            return self._parse(text)
+        except Exception as exc:   # a parser bug must not kill a service callback
+            log.exception("instruction parser failed")
+            return failure(Status.INTERNAL, f"parser error: {type(exc).__name__}: {exc}")
+
+    # ------------------------------------------------------------------ stages
+    def _validate(self, text) -> str | ParseResult:
+        if not isinstance(text, str):
+            return failure(Status.INVALID_REQUEST, f"instruction must be a string, got {type(text).__name__}")
+        if len(text) > self.max_chars:
+            return failure(Status.INVALID_REQUEST,
+                           f"instruction too long ({len(text)} characters > {self.max_chars})")
+        bad = [c for c in text if unicodedata.category(c) in ("Cc", "Cs") and c not in "\t\n\r"]
+        if bad:
+            return failure(Status.INVALID_REQUEST,
+                           f"instruction contains {len(bad)} control character(s), e.g. {bad[0]!r}")
+        text = "".join(c for c in text if unicodedata.category(c) != "Cf")
+        if not text.strip():
+            return failure(Status.INVALID_REQUEST, "empty instruction")
+        letters = [c for c in text if c.isalpha()]
+        if not letters:
+            return failure(Status.INVALID_REQUEST, "instruction contains no words")
+        folded = [c for c in unicodedata.normalize("NFKD", "".join(letters)) if c.isalpha()]
+        non_latin = sum(1 for c in folded if not c.isascii())
+        if non_latin > 0.3 * len(folded):
+            return failure(Status.INVALID_REQUEST,
+                           "instruction does not look like English (mostly non-Latin script)")
+        return text
+
+    def _parse(self, text) -> ParseResult:
+        checked = self._validate(text)
+        if isinstance(checked, ParseResult):
+            return checked
+        raw = L.tokenise(checked)
+        if not any(t.isalpha() for t in raw):
+            return failure(Status.INVALID_REQUEST, "instruction contains no words")
+        ctx = _Ctx(checked, raw, list(raw))
+        for i, t in enumerate(raw):
+            c = self._speller.correct(t)
+            if c is not None:
+                ctx.toks[i] = c.corrected
+                ctx.corrections.append(c)
+        arm, mode_cue = self._arm_and_mode_cues(ctx)
+        mentions = self._mentions(ctx)
+        target = self._select_target(ctx, mentions)
+        if isinstance(target, ParseResult):
+            return target
+        cat_name, phrase, tmention, tconf = target
+        ctx.confidence = min(ctx.confidence, tconf)
+        cat = self.vocab.categories[cat_name]
+        parts = self._parts(ctx, mentions, cat, tmention)
+        if isinstance(parts, ParseResult):
+            return parts.replace(object=cat.name, object_phrase=phrase)
+        return self._assemble(ctx, cat, phrase, tmention, mentions, parts, arm, mode_cue)
+
+    # -- cues ---------------------------------------------------------------
+    def _arm_and_mode_cues(self, ctx: _Ctx) -> tuple[str | None, str | None]:
+        t = ctx.toks
+        arms = set()
+        for i, w in enumerate(t):
+            if w not in ("left", "right"):
+                continue
+            nxt = t[i + 1] if i + 1 < len(t) else ""
+            nxt2 = t[i + 2] if i + 2 < len(t) else ""
+            prev = t[i - 1] if i > 0 else ""
+            if nxt in ("side", "sides") or (nxt == "hand" and nxt2 in ("side", "sides")):
+                ctx.consumed.update({i + 1} | ({i + 2} if nxt == "hand" else set()))
+                continue                              # "left side": a position, not an arm
+            if nxt in L.ARM_NOUNS or (prev == "your" and nxt not in self._table):
+                arms.add(w)
+                ctx.consumed.update({i, i + 1} if nxt in L.ARM_NOUNS else {i})
+        dual = self._find_phrases(t, L.DUAL_PHRASES)
+        single = self._find_phrases(t, L.SINGLE_PHRASES)
+        if len(arms) == 2 or (single and "other" in t):   # "one hand on X and the other on Y"
+            dual, single = True, False
+        mode = "dual" if dual else "single" if single else None
+        arm = arms.pop() if len(arms) == 1 and mode != "dual" else None
+        if arm is not None and mode is None:
+            mode = "single"
+        return arm, mode
+
+    @staticmethod
+    def _find_phrases(toks: list[str], phrases) -> bool:
+        for ph in phrases:
+            n = len(ph)
+            for i in range(len(toks) - n + 1):
+                if tuple(toks[i:i + n]) == ph:
+                    # "just one" / "only one" / "a single" must be followed by an arm noun
+                    if ph in (("just", "one"), ("only", "one"), ("a", "single")):
+                        nxt = toks[i + n] if i + n < len(toks) else ""
+                        if nxt not in L.ARM_NOUNS:
+                            continue
+                    return True
+        return False
+
+    # -- mentions -----------------------------------------------------------
+    def _lookup(self, key: tuple[str, ...]) -> tuple[dict | None, bool]:
+        e = self._table.get(key)
+        if e is not None:
+            return e, False
+        s = L.singular(key[-1])
+        if s:
+            e = self._table.get(key[:-1] + (s,))
+            if e is not None:
+                return e, True
+        return None, False
+
+    def _mentions(self, ctx: _Ctx) -> list[Mention]:
+        t, out, i = ctx.toks, [], 0
+        corrected = {c.corrected for c in ctx.corrections}
+        while i < len(t):
+            if i in ctx.consumed or not t[i].isalpha():
+                i += 1
+                continue
+            hit = None
+            for n in range(min(self._max_n, len(t) - i), 0, -1):
+                if any(j in ctx.consumed for j in range(i, i + n)):
+                    continue
+                e, plural = self._lookup(tuple(t[i:i + n]))
+                if e is not None:
+                    hit = (n, e, plural)
+                    break
+            if hit is None:
+                i += 1
+                continue
+            n, e, plural = hit
+            out.append(Mention(i, i + n, " ".join(ctx.raw[i:i + n]), tuple(e["cats"]),
+                               tuple(e["parts"]), e["colour"], plural,
+                               any(t[j] in corrected and t[j] != ctx.raw[j] for j in range(i, i + n))))
+            i += n
+        return out
+
+    # -- target selection ---------------------------------------------------
+    def _is_content(self, tok: str) -> bool:
+        return (tok.isalpha() and len(tok) > 1 and tok not in self._function_words
+                and not tok.endswith("ly") and L.verb_lemma(tok, L.GRASP_VERBS | L.OTHER_VERBS) is None)
+
+    def _is_noun(self, tok: str) -> bool:
+        """Content word, or a verb-like word in a noun slot ("by its grip")."""
+        return self._is_content(tok) or (
+            tok.isalpha() and L.verb_lemma(tok, L.GRASP_VERBS | L.OTHER_VERBS) == tok
+            and tok not in L.POLITE and tok not in L.PART_PREPS)
+
+    def _role(self, ctx: _Ctx, start: int, mentions: list[Mention], depth: int = 0) -> tuple[str, int]:
+        """Why the noun phrase ending before ``start`` is there: walk left over its modifiers."""
+        t = ctx.toks
+        by_end = {m.end: m for m in mentions}
+        j, unknown = start - 1, 0
+        while j >= 0:
+            w = t[j]
+            if w in L.CLAUSE_PUNCT:
+                return "bare", j
+            if w == "of" and j > 0:
+                prev = t[j - 1]
+                owner = by_end.get(j)
+                if owner is not None and owner.is_part and not owner.is_cat and depth < 2:
+                    return self._role(ctx, owner.start, mentions, depth + 1)[0], j
+                if prev in ("instead", "rather"):
+                    return "negated", j
+                if prev in L.POSITION_WORDS or prev in ("side", "front", "top", "behind"):
+                    return "relational", j
+                j -= 1
+                continue
+            lemma = L.verb_lemma(w, L.GRASP_VERBS)
+            if lemma is not None and not (lemma in ("handle", "grip") and j + 1 < len(t)
+                                          and t[j + 1] not in L.DETERMINERS):
+                back = self._window(t, j, 3)
+                if any(b in L.NEGATORS or b in ("dont", "cant", "wont") for b in back):
+                    return "negated", j
+                if any(b in L.SUBORDINATORS for b in back):
+                    return "subordinate", j
+                return "verb", j
+            if L.verb_lemma(w, L.OTHER_VERBS) is not None:
+                back = self._window(t, j, 2)
+                if any(b in L.NEGATORS or b in ("dont",) for b in back):
+                    return "negated", j
+                return "other_verb", j
+            if w in L.NEGATORS or w in ("dont", "cant", "wont"):
+                return "negated", j
+            if w in L.RELATIONAL or w in L.SUBORDINATORS:
+                return "relational", j
+            if w in ("and", "or", "nor"):
+                return "coord", j
+            if w in _MODIFIER_SKIP or w in L.POSITION_WORDS or (j in by_end and by_end[j].colour):
+                j -= 1
+                continue
+            if j in ctx.consumed:
+                j -= 1
+                continue
+            if self._is_content(w) and unknown < 3 and w not in self._table:
+                unknown += 1
+                j -= 1
+                continue
+            return "bare", j
+        return "bare", -1
+
+    @staticmethod
+    def _window(t: list[str], j: int, n: int) -> list[str]:
+        """Up to n tokens before index j, not crossing clause punctuation."""
+        out = []
+        for b in reversed(t[max(0, j - n):j]):
+            if b in L.CLAUSE_PUNCT:
+                break
+            out.append(b)
+        return out
+
+    _SCORES = {"verb": 3, "bare": 2, "subordinate": 1, "other_verb": 1, "relational": 0,
+               "negated": -1}
+
+    def _score(self, ctx, m: Mention, mentions) -> tuple[int, str]:
+        role, j = self._role(ctx, m.start, mentions)
+        seen = 0
+        while role == "coord" and seen < 4:       # "the mug and the bowl": inherit the role
+            prev = [p for p in mentions if p.end <= j and p.is_cat]
+            if not prev:
+                role = "bare"
+                break
+            role, j = self._role(ctx, prev[-1].start, mentions)
+            seen += 1
+        return self._SCORES.get(role, 2), role
+
+    def _verb_slot(self, ctx: _Ctx, mentions: list[Mention]) -> tuple[int, int] | None:
+        """The unresolved noun phrase in the object slot of the main grasp verb (or, with no
+        verb, the first run of content words), as a token span; None when there is none."""
+        t = ctx.toks
+        covered = {j for m in mentions for j in range(m.start, m.end)}
+        starts = []
+        for i, w in enumerate(t):
+            lemma = L.verb_lemma(w, L.GRASP_VERBS)
+            if lemma is None or (lemma in ("handle", "grip") and i + 1 < len(t)
+                                 and t[i + 1] not in L.DETERMINERS):
+                continue
+            back = self._window(t, i, 3)
+            if any(b in L.NEGATORS or b in L.SUBORDINATORS or b == "dont" for b in back):
+                continue
+            starts.append(i + 1)
+        if not starts:
+            starts = [0]
+        for s in starts:
+            j = s
+            while j < len(t) and (t[j] in _MODIFIER_SKIP or t[j] in L.POLITE
+                                  or (j in covered and any(m.start == j and m.colour for m in mentions))):
+                if t[j] in L.CLAUSE_PUNCT:
+                    break
+                j += 1
+            k = j
+            while k < len(t) and k - j < 3 and k not in covered and k not in ctx.consumed \
+                    and self._is_content(t[k]):
+                k += 1
+            if k > j:
+                # a run that runs into an object mention is that mention's modifier
+                nxt = next((m for m in mentions if m.start == k), None)
+                if nxt is not None and nxt.is_cat:
+                    continue
+                return j, k
+        return None
+
+    def _select_target(self, ctx: _Ctx, mentions: list[Mention]):
+        cats = [m for m in mentions if m.is_cat]
+        # a word that names both an object and a part ("blade") is a part when it follows a
+        # part preposition or another object word
+        resolved = []
+        for m in cats:
+            if m.is_part and m.start > 0:
+                prev = ctx.toks[m.start - 1]
+                prev2 = ctx.toks[m.start - 2] if m.start > 1 else ""
+                after_obj = any(o.end == m.start and o.is_cat and o is not m for o in cats)
+                same_cat = any(o is not m and not o.is_part and o.cats[:1] == m.cats[:1] for o in cats)
+                if after_obj or same_cat or prev in L.PART_PREPS or prev in ("its", "their") \
+                        or (prev in L.DETERMINERS and prev2 in L.PART_PREPS):
+                    if any(o is not m and not o.is_part for o in cats):
+                        m.cats = ()
+                        continue
+            resolved.append(m)
+        scored = [(self._score(ctx, m, mentions), m) for m in resolved]
+        best = max((s[0] for s, _ in scored), default=None)
+        slot = None
+        if best is None or best < 3:
+            slot = self._verb_slot(ctx, mentions)
+        if slot is not None and (best is None or best <= 0 or self._slot_is_verb_object(ctx, slot)):
+            return self._embed_target(ctx, slot)
+        if best is None or best < 0:
+            if any(m.is_part for m in mentions):
+                names = ", ".join(dict.fromkeys(m.surface for m in mentions if m.is_part))
+                return failure(Status.INVALID_REQUEST,
+                               f"instruction names a part ({names}) but no object to grasp")
+            if best is not None:
+                return failure(Status.INVALID_REQUEST, "every object in the instruction is negated; "
+                               "nothing to grasp")
+            if self._looks_foreign(ctx):
+                return failure(Status.INVALID_REQUEST, "instruction does not look like English")
+            return failure(Status.INVALID_REQUEST, "instruction names no object to grasp")
+        top = [m for (s, _), m in scored if s == best]
+        names = list(dict.fromkeys(c for m in top for c in m.cats[:1]))
+        if len(names) > 1:
+            return failure(Status.AMBIGUOUS,
+                           f"instruction names several target objects ({', '.join(names)}); "
+                           "name one object per request",
+                           confidence=0.5)
+        m = top[0]
+        if best == 0 and len(resolved) >= 1:
+            ctx.notes.append("target inferred from a reference phrase")
+            ctx.confidence = min(ctx.confidence, 0.6)
+        conf = 0.85 if m.corrected else 1.0
+        if m.corrected:
+            ctx.notes.append("corrected " + ", ".join(f"'{c.original}'->'{c.corrected}'"
+                                                      for c in ctx.corrections))
+        return m.cats[0], m.surface, m, conf
+
+    def _compound_head(self, tok: str) -> str | None:
+        """The category whose single-word name ends ``tok`` (at least 3 letters left over)."""
+        best = None
+        for key, e in self._table.items():
+            if len(key) == 1 and e["cats"] and len(key[0]) >= 3 and tok.endswith(key[0]) \
+                    and len(tok) - len(key[0]) >= 3:
+                if best is None or len(key[0]) > len(best[0]):
+                    best = (key[0], e["cats"][0])
+        return best[1] if best else None
+
+    def _slot_is_verb_object(self, ctx, slot) -> bool:
+        s = slot[0] - 1
+        while s >= 0 and (ctx.toks[s] in _MODIFIER_SKIP or ctx.toks[s] in L.POLITE):
+            s -= 1
+        return s >= 0 and L.verb_lemma(ctx.toks[s], L.GRASP_VERBS) is not None
+
+    def _looks_foreign(self, ctx: _Ctx) -> bool:
+        words = [w for w in ctx.raw if w.isalpha()]
+        foreign = sum(1 for w in words if w in L.FOREIGN_FUNCTION_WORDS)
+        if foreign >= 2 and not any(w in L.ENGLISH_FUNCTION_WORDS for w in words):
+            return True
+        if len(self._dictionary) < 1000:
+            return False
+        known = sum(1 for w in words if w in self._dictionary or (L.singular(w) or "") in self._dictionary)
+        return bool(words) and known < 0.5 * len(words)
+
+    def _embed_target(self, ctx: _Ctx, slot: tuple[int, int]):
+        phrase = " ".join(ctx.raw[slot[0]:slot[1]])
+        if self._looks_foreign(ctx):
+            return failure(Status.INVALID_REQUEST, "instruction does not look like English",
+                           object_phrase=phrase)
+        if slot[1] - slot[0] == 1:          # an object noun is expected here ("bowel" -> bowl)
+            c = self._speller.correct(ctx.toks[slot[0]], candidates=self._cat_words,
+                                      use_dictionary=False)
+            if c is not None:
+                name = self._table[(c.corrected,)]["cats"][0]
+                ctx.notes.append(f"corrected '{c.original}'->'{c.corrected}'")
+                return name, phrase, Mention(slot[0], slot[1], phrase, (name,)), 0.8
+        if not self.use_embeddings:
+            return failure(Status.UNKNOWN_OBJECT, f"unknown object '{phrase}' (embeddings disabled); "
+                           f"known: {', '.join(self.vocab.category_names)}", object_phrase=phrase)
+        try:
+            cat_index, _ = self._indices()
+            queries = [phrase] + ([ctx.raw[slot[1] - 1]] if slot[1] - slot[0] > 1 else [])
+            vecs = self.embedder.encode(queries)
+        except Exception as exc:   # embedder unavailable: say so, do not guess
+            self._embed_error = f"{type(exc).__name__}: {exc}"
+            log.warning(f"embedding unavailable: {self._embed_error}")
+            return failure(Status.UNKNOWN_OBJECT, f"unknown object '{phrase}' and the embedding "
+                           f"model is unavailable ({self._embed_error})", object_phrase=phrase)
+        scores: dict[str, float] = {}
+        for v in vecs:
+            for k, s in cat_index.scores(v).items():
+                scores[k] = max(scores.get(k, -1.0), s)
+        ranked = sorted(scores.items(), key=lambda kv: -kv[1])
+        name, sim = ranked[0]
+        head = self._compound_head(ctx.toks[slot[1] - 1])
+        if sim < self.object_threshold and head is not None and scores.get(head, 0.0) >= COMPOUND_THRESHOLD:
+            # English compounds are head-final: "stewpot" is a pot, "sledgehammer" a hammer
+            ctx.notes.append(f"'{phrase}' read as a compound of '{head}' ({scores[head]:.2f})")
+            m = Mention(slot[0], slot[1], phrase, (head,))
+            return head, phrase, m, min(0.7, float(scores[head]) + 0.1)
+        if sim < self.object_threshold:
+            near = ", ".join(f"{n} ({s:.2f})" for n, s in ranked[:3])
+            return failure(Status.UNKNOWN_OBJECT,
+                           f"unknown object '{phrase}'; nearest known categories: {near}",
+                           object_phrase=phrase, confidence=float(max(sim, 0.0)))
+        ctx.notes.append(f"'{phrase}' matched {name} by embedding ({sim:.2f})")
+        m = Mention(slot[0], slot[1], phrase, (name,))
+        return name, phrase, m, float(sim)
+
+    # -- parts ----------------------------------------------------------------
+    def _owner(self, ctx: _Ctx, pm: Mention, mentions: list[Mention], target: Mention) -> Mention | None:
+        """The object mention a part mention belongs to (None: the target by default)."""
+        t = ctx.toks
+        for o in mentions:
+            if o.is_cat and o.end == pm.start:
+                return o                                    # "mug handle"
+        j = pm.end
+        if j < len(t) and t[j] == "of":
+            for o in mentions:
+                if o.is_cat and o.start > j and o.start <= j + 4:
+                    return o                                # "handle of the mug"
+        j = pm.start - 1
+        while j >= 0 and (t[j] in L.DETERMINERS or t[j] in ("both", "two", "pair", "of")):
+            j -= 1
+        if j >= 0 and t[j] in L.PART_PREPS:
+            return target                                   # "by its handle"
+        return None
+
+    def _parts(self, ctx: _Ctx, mentions: list[Mention], cat: Category, target: Mention):
+        t = ctx.toks
+        found: list[tuple[str, bool]] = []        # (part, grasp it twice)
+        for pm in mentions:
+            if not pm.is_part or (pm is target) or (pm.start >= target.start and pm.end <= target.end):
+                continue
+            if pm.is_cat and pm.cats:
+                continue                          # it was used as an object word
+            j = pm.start - 1
+            while j >= 0 and t[j] in L.DETERMINERS:
+                j -= 1
+            if j >= 0 and (t[j] in L.NEGATORS or t[j] in ("dont", "cant")):
+                continue                          # "by the hilt, not the blade"
+            owner = self._owner(ctx, pm, mentions, target)
+            if owner is not None and owner is not target and owner.cats[:1] != target.cats[:1]:
+                continue                          # a part of a reference object
+            names = [p for p in cat.parts if p in pm.parts]
+            if not names:       # a known part word this category lacks: say so, do not guess
+                return self._no_part(cat, pm.surface)
+            before = t[max(0, pm.start - 2):pm.start]
+            twice = (pm.plural or "both" in before or "two" in before) and names[0] in cat.repeated
+            found.append((names[0], twice))
+        for span in self._unresolved_part_phrases(ctx, mentions, target):
+            phrase = " ".join(ctx.raw[span[0]:span[1]])
+            part = None
+            if span[1] - span[0] == 1:      # a part is expected here: correct even real words
+                words = {w for p in cat.parts for w in self._part_words.get(p, ())}
+                c = self._speller.correct(ctx.toks[span[0]], candidates=words, use_dictionary=False)
+                if c is not None:
+                    part = next(p for p in cat.parts if c.corrected in self._part_words.get(p, ()))
+                    ctx.notes.append(f"corrected part '{c.original}'->'{c.corrected}'")
+                    ctx.confidence = min(ctx.confidence, 0.85)
+            if part is None:
+                part = self._embed_part(ctx, phrase, cat, strict=False)
+            if part is None:
+                return self._no_part(cat, phrase)
+            before = t[max(0, span[0] - 2):span[0]]
+            plural = L.singular(t[span[1] - 1]) is not None
+            found.append((part, (plural or "both" in before or "two" in before) and part in cat.repeated))
+        out: list[str] = []
+        for p, twice in found:
+            if twice:
+                if out.count(p) < 2:
+                    out += [p] * (2 - out.count(p))
+            elif p not in out:
+                out.append(p)
+        if len(out) > 2:
+            ctx.notes.append(f"more than two parts named; using {out[0]} and {out[1]}")
+            out = out[:2]
+        return tuple(out)
+
+    def _unresolved_part_phrases(self, ctx: _Ctx, mentions, target: Mention) -> list[tuple[int, int]]:
+        t = ctx.toks
+        covered = {j for m in mentions for j in range(m.start, m.end)}
+        spans = []
+        starts = []
+        for i, w in enumerate(t):
+            if w in ("by", "at") and i >= target.start:
+                j = i + 1
+                while j < len(t) and (t[j] in L.DETERMINERS or t[j] in ("both", "two", "pair", "of")):
+                    j += 1
+                if j > i + 1 or (j < len(t) and t[j] not in covered):
+                    starts.append(j)
+        if target.end < len(t):
+            starts.append(target.end)                       # "the mug handhold"
+        colour_at = {m.start for m in mentions if m.colour}
+        for s in starts:
+            while s < len(t) and (t[s] in L.FILLER_ADJ or t[s] in L.SIZE_WORDS or s in colour_at):
+                s += 1                                      # "by the metal bit"
+            k = s
+            while k < len(t) and k - s < 3 and k not in covered and k not in ctx.consumed \
+                    and self._is_noun(t[k]):
+                k += 1
+            if k > s and (k >= len(t) or t[k] in L.CLAUSE_PUNCT
+                          or (t[k] in self._function_words and k not in covered)):
+                if not any(a <= s < b for a, b in spans):
+                    spans.append((s, k))
+        return spans
+
+    def _embed_part(self, ctx: _Ctx, phrase: str, cat: Category, strict: bool) -> str | None:
+        if not self.use_embeddings:
+            return None
+        try:
+            _, part_index = self._indices()
+            v = self.embedder.encode([phrase])[0]
+        except Exception as exc:
+            self._embed_error = f"{type(exc).__name__}: {exc}"
+            log.warning(f"embedding unavailable: {self._embed_error}")
+            return None
+        ranked = part_index.ranked(v, allowed=cat.parts)
+        if not ranked:
+            return None
+        name, sim = ranked[0]
+        thr = self.part_threshold + (0.1 if strict else 0.0)
+        if sim < thr:
+            return None
+        ctx.notes.append(f"part '{phrase}' matched {name} by embedding ({sim:.2f})")
+        ctx.confidence = min(ctx.confidence, float(sim))
+        return name
+
+    @staticmethod
+    def _no_part(cat: Category, phrase: str) -> ParseResult:
+        return failure(Status.NO_PART, f"a {cat.name} has no part '{phrase}'; its parts are: "
+                       f"{', '.join(cat.parts)}")
+
+    # -- attributes, mode, result ---------------------------------------------------
+    def _attributes(self, ctx: _Ctx, target: Mention, mentions) -> dict:
+        t = ctx.toks
+        attrs = {"colour": None, "size": None, "position": None}
+        colour_at = {m.start: m.colour for m in mentions if m.colour}
+        j = target.start - 1
+        while j >= 0:                                   # pre-modifiers: "the big red mug"
+            w = t[j]
+            if j in colour_at:
+                attrs["colour"] = attrs["colour"] or colour_at[j]
+            elif w in L.SIZE_WORDS:
+                attrs["size"] = attrs["size"] or L.SIZE_WORDS[w]
+            elif w in L.POSITION_WORDS and j not in ctx.consumed:
+                attrs["position"] = attrs["position"] or L.POSITION_WORDS[w]
+            elif not (w in L.DETERMINERS or w in L.FILLER_ADJ or (self._is_content(w) and w not in self._table)):
+                break
+            j -= 1
+        j = target.end                                  # post-modifiers: "the mug on the left"
+        while j < len(t) and j < target.end + 8:
+            w = t[j]
+            if w in L.CLAUSE_PUNCT or w in _BOUNDARY_WORDS:
+                break
+            if any(m.start == j and m.is_cat for m in mentions):
+                break
+            if w in L.POSITION_WORDS and j not in ctx.consumed and attrs["position"] is None:
+                if w != "back" or (j > 0 and t[j - 1] in ("the", "at")):
+                    attrs["position"] = L.POSITION_WORDS[w]
+            if w in ("front",) and attrs["position"] is None:
+                attrs["position"] = "front"
+            if j in colour_at and attrs["colour"] is None and j > 0 and t[j - 1] in ("is", "in", "the"):
+                attrs["colour"] = colour_at[j]
+            j += 1
+        return attrs
+
+    def _assemble(self, ctx: _Ctx, cat: Category, phrase: str, target: Mention, mentions,
+                  parts: tuple[str, ...], arm: str | None, mode_cue: str | None) -> ParseResult:
+        named = bool(parts)
+        if not parts and cat.default_part is not None:
+            parts = (cat.default_part,)
+            ctx.notes.append(f"no part named; default {cat.default_part}")
+        if mode_cue is not None:
+            mode = mode_cue
+        elif named and len(parts) == 2:
+            mode = "dual"
+        else:
+            mode = "dual" if cat.large else "single"
+        if mode == "single" and len(parts) == 2:
+            if parts[0] != parts[1]:
+                ctx.notes.append(f"single arm requested: grasping {parts[0]} only")
+            parts = parts[:1]
+        if mode == "dual" and len(parts) == 1 and parts[0] in cat.repeated:
+            parts = (parts[0], parts[0])                # both instances of a repeated part
+        if mode == "dual":
+            arm = None
+        regions = regions_for(mode, parts)
+        attrs = self._attributes(ctx, target, mentions)
+        conf = ctx.confidence * (1.0 if named or cat.default_part is None else 0.95)
+        desc = f"{cat.name}: {' + '.join(parts) if parts else 'whole object'} ({mode}" \
+               f"{', ' + arm + ' arm' if arm else ''})"
+        msg = desc + ("; " + "; ".join(ctx.notes) if ctx.notes else "")
+        return ParseResult(Status.SUCCESS, msg, cat.name, phrase, attrs, parts, mode, arm, regions,
+                           conf, "embedded")
+
+
+def timed_parse(parser, text: str) -> tuple[ParseResult, float]:
+    """(result, milliseconds) for benchmarks."""
+    t0 = time.perf_counter()
+    r = parser.parse(text)
+    return r, (time.perf_counter() - t0) * 1e3
+
+
+__all__ = ["EmbeddedParser", "timed_parse", "OBJECT_THRESHOLD", "PART_THRESHOLD"]

@@ -1,0 +1,1 @@
+"""Physics judge: MuJoCo lift-and-shake trials (grasp_nodes.physics.mujoco_trial)."""

@@ -1,0 +1,107 @@
+"""Random tabletop scenes: a target object plus distractors, resting on the table."""
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from ..cellconfig import CellConfig, load_cell_config
+from ..objects import CATEGORIES, ObjectInstance, make_object
+from .colours import scene_colours
+
+
+@dataclass(eq=False)
+class Scene:
+    """objects[0] is the target. poses: (4,4) T_base_object each (object frame origin on the
+    table top, z up). colours: a vocabulary colour name per object (albedo comes from it)."""
+    objects: list[ObjectInstance]
+    poses: list[np.ndarray]
+    table_height: float
+    seed: int | None = None
+    colours: list[str] = field(default_factory=list)
+    table_x_range: tuple[float, float] = (0.45, 1.05)
+    table_y_range: tuple[float, float] = (-0.5, 0.5)
+
+    @property
+    def target(self) -> ObjectInstance:
+        return self.objects[0]
+
+    def footprints(self) -> list[np.ndarray]:
+        """(M,2) CCW footprint polygon of every object in base-frame xy."""
+        out = []
+        for o, T in zip(self.objects, self.poses):
+            fp = o.footprint()
+            out.append(fp @ T[:2, :2].T + T[:2, 3])
+        return out
+
+
+def _yaw_pose(x: float, y: float, z: float, yaw: float) -> np.ndarray:
+    c, s = np.cos(yaw), np.sin(yaw)
+    T = np.eye(4)
+    T[:2, :2] = [[c, -s], [s, c]]
+    T[:3, 3] = (x, y, z)
+    return T
+
+
+def polygon_gap(a: np.ndarray, b: np.ndarray) -> float:
+    """Separating-axis gap between two convex polygons (M,2): > 0 means disjoint (a lower
+    bound of their distance), <= 0 means they overlap."""
+    best = -np.inf
+    for P in (a, b):
+        e = np.roll(P, -1, axis=0) - P
+        nrm = np.stack([e[:, 1], -e[:, 0]], axis=1)
+        nrm /= np.linalg.norm(nrm, axis=1, keepdims=True) + 1e-15
+        pa, pb = a @ nrm.T, b @ nrm.T
+        gap = np.maximum(pb.min(0) - pa.max(0), pa.min(0) - pb.max(0))
+        best = max(best, float(gap.max()))
+    return best
+
+
+def compose_scene(seed: int, target: str | None = None, n_objects=(1, 5),
+                  cell: CellConfig | None = None, margin: float = 0.01,
+                  max_tries: int = 200) -> Scene:
+    """1..5 objects: `target` (random category when None) first, then distractors of other
+    categories; random yaw, footprint centres inside the workspace, footprints inside the
+    table and at least `margin` apart, each resting on the table top.
+    A distractor that finds no free spot in `max_tries` is left out."""
+    cell = cell or load_cell_config()
+    rng = np.random.default_rng(seed)
+    if target is None:
+        target = str(rng.choice(CATEGORIES))
+    elif target not in CATEGORIES:
+        raise ValueError(f"unknown target category {target!r}; known: {', '.join(CATEGORIES)}")
+    lo, hi = (n_objects, n_objects) if np.isscalar(n_objects) else n_objects
+    if not 1 <= lo <= hi <= len(CATEGORIES):
+        raise ValueError(f"n_objects must be 1 <= lo <= hi <= {len(CATEGORIES)}, got {n_objects}")
+    n = int(rng.integers(lo, hi + 1))
+    others = [c for c in CATEGORIES if c != target]
+    cats = [target] + [str(c) for c in rng.choice(others, n - 1, replace=False)]
+    palette = scene_colours()
+    colours = [str(c) for c in rng.choice(palette, n, replace=len(palette) < n)]
+    ws, tb = cell.workspace, cell.table
+    z = tb.height_m
+    objects, poses, cols, polys = [], [], [], []
+    for k, (cat, col) in enumerate(zip(cats, colours)):
+        obj = make_object(cat, int(rng.integers(0, 2**31 - 1)))
+        fp = obj.footprint()
+        placed = False
+        for _ in range(max_tries):
+            yaw = rng.uniform(-np.pi, np.pi)
+            x, y = rng.uniform(*ws.x_range_m), rng.uniform(*ws.y_range_m)
+            T = _yaw_pose(x, y, z, yaw)
+            poly = fp @ T[:2, :2].T + T[:2, 3]
+            if (poly[:, 0].min() < tb.x_range_m[0] or poly[:, 0].max() > tb.x_range_m[1]
+                    or poly[:, 1].min() < tb.y_range_m[0] or poly[:, 1].max() > tb.y_range_m[1]):
+                continue
+            if all(polygon_gap(poly, q) > margin for q in polys):
+                placed = True
+                break
+        if not placed:
+            if k == 0:
+                raise RuntimeError(f"could not place target {cat!r} in the workspace")
+            continue
+        objects.append(obj)
+        poses.append(T)
+        cols.append(col)
+        polys.append(poly)
+    return Scene(objects, poses, float(z), seed, cols, tuple(tb.x_range_m), tuple(tb.y_range_m))

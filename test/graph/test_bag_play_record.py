@@ -1,0 +1,92 @@
+"""bag_player -> scene_recorder across processes: the recorded messages equal the played ones."""
+from __future__ import annotations
+
+import numpy as np
+from rosharness import Proc, processes, ros_env, wait_for
+
+from grasp_nodes.bags import BagReader
+from grasp_nodes.bags.scenebag import SceneBagWriter, read_typed
+from grasp_nodes.conversions import Intrinsics
+
+TOPICS = ["/camera/color/image_raw", "/camera/aligned_depth_to_color/image_raw", "/camera/color/camera_info",
+          "/camera/extrinsic", "/instruction"]
+
+
+def make_bag(path, n=6, size=(480, 640)):
+    rng = np.random.default_rng(5)
+    intr = Intrinsics(size[1], size[0], 615.0, 615.0, size[1] / 2, size[0] / 2)
+    with SceneBagWriter(path) as w:
+        w.write_instruction("pick up the mug by its handle", 1_000_000_000)
+        for i in range(n):
+            w.write_frame(1_000_000_000 + i * 100_000_000,
+                          rng.integers(0, 255, size=(*size, 3), dtype=np.uint8),
+                          rng.uniform(0.3, 2.0, size=size).astype(np.float32), intr, np.eye(4))
+
+
+def test_play_then_record_equals(install_layout, domain_id, tmp_path):
+    src, dst = tmp_path / "src", tmp_path / "rec"
+    make_bag(src)
+    env = ros_env(domain_id, install_layout.env())
+    topics = "[" + ",".join(f"'{t}'" for t in TOPICS) + "]"
+    with processes() as procs:
+        rec = Proc([str(install_layout.exe("scene_recorder")), "--ros-args", "-p", f"topics:={topics}",
+                    "-p", f"output_path:={dst}"], env, tmp_path / "rec.log")
+        procs.append(rec)
+        rec.wait_output("recording", timeout=30)
+        play = Proc([str(install_layout.exe("bag_player")), "--ros-args", "-p", f"bag_path:={src}",
+                     "-p", "wait_for_subscribers:=1", "-p", "wait_timeout_s:=30.0"], env, tmp_path / "play.log")
+        procs.append(play)
+        assert play.wait(60) == 0, play.output()
+        assert "playback finished: 25 messages" in play.output()
+        # wait until the recorder has everything (it logs subscriptions; poll the bag after a flush)
+        wait_for(lambda: rec.p.poll() is None, 1)
+        assert rec.stop() == 0, rec.output()
+    # DDS pads serialized payloads to 4 bytes, so compare the decoded messages (payload + stamps).
+    played = {t: [msg for _, _, msg in read_typed(src, [t])] for t in TOPICS}
+    reader = BagReader(dst)
+    got = {t: [msg for _, _, msg in read_typed(dst, [t])] for t in TOPICS if t in reader.topics}
+    for t in TOPICS:
+        assert len(got.get(t, [])) == len(played[t]), f"{t}: recorded {len(got.get(t, []))} of {len(played[t])}"
+        assert got[t] == played[t], t
+    assert reader.topics["/camera/color/image_raw"].type == "sensor_msgs/msg/Image"
+
+
+def test_player_rate_and_offset(install_layout, domain_id, tmp_path):
+    src, dst = tmp_path / "src", tmp_path / "rec"
+    make_bag(src, n=10, size=(48, 64))
+    env = ros_env(domain_id, install_layout.env())
+    with processes() as procs:
+        rec = Proc([str(install_layout.exe("scene_recorder")), "--ros-args", "-p",
+                    "topics:=['/camera/color/image_raw']", "-p", f"output_path:={dst}"], env, tmp_path / "rec.log")
+        procs.append(rec)
+        rec.wait_output("recording", timeout=30)
+        play = Proc([str(install_layout.exe("bag_player")), "--ros-args", "-p", f"bag_path:={src}",
+                     "-p", "rate:=4.0", "-p", "start_offset_s:=0.5", "-p", "topics:=['/camera/color/image_raw']",
+                     "-p", "wait_for_subscribers:=1"], env, tmp_path / "play.log")
+        procs.append(play)
+        assert play.wait(60) == 0, play.output()
+        assert rec.stop() == 0
+    msgs = list(BagReader(dst).messages())
+    # frames at 1.0..1.9 s; offset 0.5 s skips the first five
+    assert len(msgs) == 5, play.output()
+    dt = np.diff([m.log_time_ns for m in msgs]) / 1e9
+    assert np.median(dt) < 0.1  # 0.1 s of bag time at rate 4 -> ~0.025 s
+
+
+def test_player_rejects_unreadable_bag(install_layout, domain_id, tmp_path):
+    bad = tmp_path / "bad"
+    bad.mkdir()
+    (bad / "metadata.yaml").write_text("rosbag2_bagfile_information: {storage_identifier: mcap, "
+                                       "relative_file_paths: [bad_0.mcap]}\n")
+    (bad / "bad_0.mcap").write_bytes(b"garbage" * 100)
+    env = ros_env(domain_id, install_layout.env())
+    with processes() as procs:
+        p = Proc([str(install_layout.exe("bag_player")), "--ros-args", "-p", f"bag_path:={bad}"], env,
+                 tmp_path / "p.log")
+        procs.append(p)
+        assert p.wait(30) == 3
+        assert "cannot play bag" in p.output() and "not a readable MCAP" in p.output()
+        p2 = Proc([str(install_layout.exe("bag_player")), "--ros-args", "-p", "rate:=-1.0",
+                   "-p", f"bag_path:={bad}"], env, tmp_path / "p2.log")
+        procs.append(p2)
+        assert p2.wait(30) != 0

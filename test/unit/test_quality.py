@@ -1,0 +1,198 @@
+"""Contacts, friction cones, force closure, epsilon and antipodal sampling."""
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from grasp_nodes.gripper import load_gripper
+from grasp_nodes.grasping.antipodal import sample_antipodal
+from grasp_nodes.grasping.contacts import close_fingers, close_fingers_batch, part_hit
+from grasp_nodes.grasping.mesh import mesh_from_object, validate_mesh
+from grasp_nodes.grasping.quality import (contact_wrenches, dual_grasp_quality, epsilon_quality,
+                                          force_closure, friction_cone_edges, grasp_quality)
+from grasp_nodes.grasping.shapes import box_object, cylinder_object, mug_like_object
+
+MU = 1.0
+
+
+def pose(x_axis, z_axis, origin):
+    x = np.asarray(x_axis, float)
+    z = np.asarray(z_axis, float)
+    T = np.eye(4)
+    T[:3, :3] = np.stack([x, np.cross(z, x), z], 1)
+    T[:3, 3] = origin
+    return T
+
+
+@pytest.fixture(scope="module")
+def gripper():
+    return load_gripper("baxter_electric")
+
+
+@pytest.fixture(scope="module")
+def box():
+    o = box_object((0.04, 0.06, 0.10))
+    return o, mesh_from_object(o)
+
+
+def quality(mesh, obj, c, mu=MU):
+    return grasp_quality(c, mu, obj.com, mesh.characteristic_length)
+
+
+def test_friction_cone_edges():
+    e = friction_cone_edges([0, 0, 1], 0.5, m=8)
+    assert e.shape == (8, 3)
+    assert np.allclose(e[:, 2], 1.0)
+    assert np.allclose(np.linalg.norm(e[:, :2], axis=1), 0.5)
+
+
+def test_box_squeezed_across_faces_is_force_closed(gripper, box):
+    obj, mesh = box
+    T = pose([1, 0, 0], [0, 0, -1], [0, 0, 0.085])
+    c = close_fingers(mesh, gripper, T)
+    assert c.both
+    assert c.closed_width == pytest.approx(0.04, abs=1e-6)
+    assert np.allclose(c.contacts[0].normal, [-1, 0, 0]) and np.allclose(c.contacts[1].normal, [1, 0, 0])
+    assert c.contacts[0].point[0] == pytest.approx(0.02) and c.contacts[1].point[0] == pytest.approx(-0.02)
+    q = quality(mesh, obj, c)
+    assert q.force_closure and q.epsilon > 0.05
+    # friction still closes it at mu = 0.2 (normals along the closing line), with less margin
+    q2 = quality(mesh, obj, c, mu=0.2)
+    assert q2.force_closure and q2.epsilon < q.epsilon
+
+
+def test_grasp_with_contacts_on_one_face_is_not_closed(box):
+    obj, mesh = box
+    L = mesh.characteristic_length
+    P = np.array([[0.02, -0.01, 0.05], [0.02, 0.01, 0.05]])
+    N = np.array([[-1, 0, 0], [-1, 0, 0]], float)
+    W = contact_wrenches(P, N, MU, obj.com, L, torsion=np.full(2, 0.005))
+    assert not force_closure(W) and epsilon_quality(W) == 0.0
+
+
+def test_normals_outside_the_friction_cone_are_not_closed(box):
+    obj, mesh = box
+    L = mesh.characteristic_length
+    # contacts offset along y so the closing line makes 45 deg with both normals
+    P = np.array([[0.02, 0.02, 0.05], [-0.02, -0.02, 0.05]])
+    N = np.array([[-1, 0, 0], [1, 0, 0]], float)
+    tors = np.full(2, 0.005)
+    assert force_closure(contact_wrenches(P, N, 1.2, obj.com, L, torsion=tors))      # atan 1.2 > 45
+    assert not force_closure(contact_wrenches(P, N, 0.8, obj.com, L, torsion=tors))  # atan 0.8 < 45
+
+
+def test_hard_point_contacts_cannot_resist_torsion(box):
+    obj, mesh = box
+    P = np.array([[0.02, 0, 0.05], [-0.02, 0, 0.05]])
+    N = np.array([[-1, 0, 0], [1, 0, 0]], float)
+    assert not force_closure(contact_wrenches(P, N, MU, obj.com, mesh.characteristic_length))
+
+
+def test_mirrored_and_swapped_grasps_score_the_same(gripper, box):
+    obj, mesh = box
+    # off-centre grasp and its mirror image through the box's x = 0 / y = 0 planes
+    T = pose([1, 0, 0], [0, 0, -1], [0.0, 0.012, 0.07])
+    M = pose([-1, 0, 0], [0, 0, -1], [0.0, -0.012, 0.07])     # rotated half a turn about z
+    S = pose([-1, 0, 0], [0, 0, 1], [0.0, 0.012, 0.07])       # fingers swapped, approach flipped
+    eps = [quality(mesh, obj, close_fingers(mesh, gripper, X)).epsilon for X in (T, M, S)]
+    assert eps[0] > 0
+    assert eps[1] == pytest.approx(eps[0], rel=1e-6)
+    assert eps[2] == pytest.approx(eps[0], rel=1e-6)
+
+
+def test_cylinder_side_grasp_closed_and_centred_better(gripper):
+    obj = cylinder_object(radius=0.02, height=0.12)
+    mesh = mesh_from_object(obj)
+    e = []
+    for z in (0.06, 0.10):
+        T = pose([0, 1, 0], [1, 0, 0], [0, 0, z])      # approach along +x, close along y
+        c = close_fingers(mesh, gripper, T)
+        q = quality(mesh, obj, c)
+        assert c.both and q.force_closure
+        e.append(q.epsilon)
+    assert e[0] > e[1]          # the grasp through the COM resists more
+
+
+def test_free_space_grasp_has_no_contacts(gripper, box):
+    obj, mesh = box
+    c = close_fingers(mesh, gripper, pose([1, 0, 0], [0, 0, -1], [0, 0, 0.3]))
+    assert not c.both and c.parts == (-1, -1)
+    q = quality(mesh, obj, c)
+    assert not q.force_closure and q.epsilon == 0.0
+
+
+def test_dual_grasp_four_contacts(gripper):
+    obj = box_object((0.04, 0.30, 0.04))
+    mesh = mesh_from_object(obj)
+    L = mesh.characteristic_length
+    a = close_fingers(mesh, gripper, pose([1, 0, 0], [0, 0, -1], [0, -0.12, 0.03]))
+    b = close_fingers(mesh, gripper, pose([1, 0, 0], [0, 0, -1], [0, 0.12, 0.03]))
+    q = dual_grasp_quality(a, b, MU, obj.com, L)
+    assert q.force_closure and q.n_contacts == 4
+    # two grippers spread along the bar resist the bar's torques better than one at its end
+    assert q.epsilon > grasp_quality(a, MU, obj.com, L).epsilon
+    # one gripper missing -> not a dual grasp
+    miss = close_fingers(mesh, gripper, pose([1, 0, 0], [0, 0, -1], [0, 0.5, 0.03]))
+    assert not dual_grasp_quality(a, miss, MU, obj.com, L).force_closure
+
+
+def test_part_hit_on_handle(gripper):
+    obj = mug_like_object()
+    mesh = mesh_from_object(obj)
+    # grip bar of the handle: upright bar of 2 cm section at x = 0.035 + 0.045 - 0.01
+    xg = 0.035 + 0.045 - 0.01
+    T = pose([0, 1, 0], [-1, 0, 0], [xg, 0, 0.045])      # approach from +x, close along y
+    c = close_fingers(mesh, gripper, T)
+    assert c.both and part_hit(c, 1) and not part_hit(c, 0)
+    assert c.closed_width == pytest.approx(0.02, abs=1e-6)
+    body = close_fingers(mesh, gripper, pose([0, 1, 0], [0, 0, -1], [0, 0.0, 0.08]))
+    assert not body.both          # a 7 cm body does not fit in the 5.8 cm opening
+
+
+def test_antipodal_sampling_box_and_part(gripper, box):
+    obj, mesh = box
+    A = sample_antipodal(mesh, gripper, 64, seed=3)
+    assert A.poses.shape == (64, 4, 4) and A.widths.shape == (64,) and A.faces.shape == (64, 2)
+    assert np.allclose(A.widths, 0.04, atol=1e-6)        # only the 4 cm span fits
+    R = A.poses[:, :3, :3]
+    assert np.allclose(np.einsum("nij,nik->njk", R, R), np.eye(3), atol=1e-9)
+    assert np.allclose(np.linalg.det(R), 1.0)
+    # the pads land on the sampled contacts
+    cs = close_fingers_batch(mesh, gripper, A.poses)
+    assert all(c.both for c in cs)
+    assert np.allclose([c.closed_width for c in cs], A.widths, atol=1e-6)
+    for c, pts in zip(cs[:8], A.points[:8]):
+        assert np.linalg.norm(c.contacts[0].point - pts[0]) < gripper.pad_width
+    # deterministic for a seed
+    B = sample_antipodal(mesh, gripper, 64, seed=3)
+    assert np.array_equal(A.poses, B.poses)
+    # restricted to a part of the mug-like object: the handle
+    m = mug_like_object()
+    mm = mesh_from_object(m)
+    H = sample_antipodal(mm, gripper, 40, seed=0, part=1)
+    assert len(H) == 40 and np.all(H.parts[:, 0] == 1)
+    # a part that does not exist -> typed empty result
+    E = sample_antipodal(mm, gripper, 10, seed=0, part=7)
+    assert len(E) == 0 and E.poses.shape == (0, 4, 4) and E.widths.dtype == float
+
+
+def test_antipodal_table_aware_standoff(gripper):
+    obj = box_object((0.03, 0.2, 0.03))
+    mesh = mesh_from_object(obj)
+    A = sample_antipodal(mesh, gripper, 200, seed=1, table_z=0.0)
+    assert np.all(A.poses[:, 2, 2] <= 1e-9)              # every approach points down
+
+
+def test_degenerate_and_open_meshes_raise():
+    v = np.array([[0, 0, 0], [1, 0, 0], [0, 1, 0], [0, 0, 1]], float)
+    with pytest.raises(ValueError, match="watertight"):
+        validate_mesh(v, np.array([[0, 1, 2], [0, 1, 3]]))
+    with pytest.raises(ValueError, match="zero-area"):
+        validate_mesh(np.array([[0, 0, 0], [1, 0, 0], [2, 0, 0], [0, 0, 1]], float),
+                      np.array([[0, 1, 2], [0, 1, 3], [1, 2, 3], [0, 2, 3]]))
+    with pytest.raises(ValueError, match="non-empty"):
+        validate_mesh(np.zeros((0, 3)), np.zeros((0, 3), int))
+    with pytest.raises(ValueError, match="NaN"):
+        validate_mesh(np.full((4, 3), np.nan), np.array([[0, 1, 2]]))
+    with pytest.raises(ValueError, match="out of range"):
+        validate_mesh(v, np.array([[0, 1, 9]]))
