@@ -284,3 +284,31 @@ def finite_or_raise(x: float, name: str) -> float:
     if not math.isfinite(x):
         raise ConversionError(f"{name} must be finite, got {x}")
     return float(x)
+
+
+# --------------------------------------------------------------------------------------------
+# parsed instructions
+def parse_result_to_msg(result):
+    """grasp_nodes.parsing.ParseResult -> grasp_msgs/ParsedInstruction (payload as parsed)."""
+    from grasp_msgs.msg import ParsedInstruction, RegionSpec
+    attrs = result.attributes or {}
+    msg = ParsedInstruction(object=result.object, object_phrase=result.object_phrase,
+                            colour=attrs.get("colour") or "", size=attrs.get("size") or "",
+                            position=attrs.get("position") or "", parts=list(result.parts),
+                            confidence=float(result.confidence), backend=result.backend)
+    msg.mode = ParsedInstruction.MODE_DUAL if result.mode == "dual" else ParsedInstruction.MODE_SINGLE
+    msg.arm = {"left": ParsedInstruction.ARM_LEFT, "right": ParsedInstruction.ARM_RIGHT}.get(
+        result.arm, ParsedInstruction.ARM_ANY)
+    msg.regions = [RegionSpec(part=r.part or "", split=r.split or "", part_instance=-1) for r in result.regions]
+    return msg
+
+
+def parsed_msg_to_dict(msg) -> dict:
+    """grasp_msgs/ParsedInstruction -> the JSON shape of ``grasp-nodes parse --json``."""
+    return {"object": msg.object, "parts": list(msg.parts),
+            "mode": "dual" if msg.mode == msg.MODE_DUAL else "single",
+            "arm": {msg.ARM_LEFT: "left", msg.ARM_RIGHT: "right"}.get(msg.arm),
+            "attributes": {"colour": msg.colour or None, "size": msg.size or None,
+                           "position": msg.position or None},
+            "regions": [{"part": r.part or None, "split": r.split or None} for r in msg.regions],
+            "confidence": msg.confidence, "backend": msg.backend}

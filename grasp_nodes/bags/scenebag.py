@@ -145,3 +145,42 @@ def read_scene_frames(path, topics: dict | None = None) -> list[SceneFrame]:
             camera_frame=s["color"].header.frame_id, ground_truth=s.get("ground_truth"),
             instruction=instruction))
     return frames
+
+
+def ground_truth_msg(scene, frame, stamp_ns: int, camera_frame: str, base_frame: str):
+    """A grasp_msgs/SceneGroundTruth for one rendered frame of a synthetic scene."""
+    from grasp_msgs.msg import SceneGroundTruth
+    return SceneGroundTruth(
+        header=cv.make_header(camera_frame, stamp_ns),
+        instance=cv.numpy_to_image(frame.instance.astype(np.uint16), "mono16", camera_frame, stamp_ns),
+        part=cv.numpy_to_image(frame.part.astype(np.int16), "16SC1", camera_frame, stamp_ns),
+        part_instance=cv.numpy_to_image(frame.part_instance.astype(np.int16), "16SC1", camera_frame, stamp_ns),
+        categories=[o.category for o in scene.objects],
+        colours=list(scene.colours),
+        object_seeds=[int(o.seed) for o in scene.objects],
+        object_poses=[cv.matrix_to_pose(T) for T in scene.poses],
+        base_frame=base_frame,
+        part_names=[",".join(o.part_names) for o in scene.objects])
+
+
+def write_synthetic_scene_bag(path, seed: int, target: str, instruction: str, n_frames: int = 3,
+                              period_s: float = 0.1, n_objects=(2, 4), start_ns: int = 1_700_000_000_000_000_000,
+                              cell=None) -> dict:
+    """Compose a tabletop scene around ``target``, render ``n_frames`` noisy RGB-D frames of it
+    (static scene, fresh sensor noise each frame) and write them with ground truth and the
+    instruction as a scene bag. Returns a summary (objects, frames)."""
+    from ..cellconfig import load_cell_config
+    from ..scenes import compose_scene, render_frame
+    cell = cell or load_cell_config()
+    scene = compose_scene(seed, target=target, n_objects=n_objects, cell=cell)
+    rng = np.random.default_rng(seed)
+    cam = cell.camera
+    with SceneBagWriter(path, camera_frame=cell.camera_frame, base_frame=cell.base_frame) as w:
+        w.write_instruction(instruction, start_ns)
+        for i in range(n_frames):
+            st = start_ns + int(i * period_s * 1e9)
+            fr = render_frame(scene, cam, rng=rng, noise=True)
+            w.write_frame(st, fr.color, fr.depth, cam, cam.T_base_camera,
+                          ground_truth_msg(scene, fr, st, cell.camera_frame, cell.base_frame))
+    return {"path": str(path), "seed": seed, "frames": n_frames, "instruction": instruction,
+            "objects": [f"{c} {o.category}" for c, o in zip(scene.colours, scene.objects)]}

@@ -14,7 +14,12 @@ import time
 
 from ..paths import results_dir
 
-BENCHMARKS = ("render", "parse", "sim")
+def _available() -> tuple[str, ...]:
+    import pkgutil
+    return tuple(sorted(m.name for m in pkgutil.iter_modules(__path__) if not m.name.startswith("_")))
+
+
+BENCHMARKS = _available()
 
 
 def machine_info() -> dict:
