@@ -1,0 +1,157 @@
+"""Dual-arm pair selection (UniDiffGrasp's cooperative filter), on the observed object cloud.
+
+1. drop candidates above the global / part energy thresholds;
+2. prune the Cartesian product by inter-gripper collision (FCL boxes of the real gripper
+   geometry, with a safety margin);
+3. keep pairs whose four finger contacts (closing each gripper on the cloud, normals from local
+   PCA) are force-closed with friction cones (Ferrari-Canny epsilon > 0);
+4. choose the pair with the largest distance between the two gripper centres projected onto
+   the object surface (nearest cloud point).
+
+Poses are T_frame_grasp (grasp frame of grasp_nodes.gripper: +z approach, x closing) in the
+frame of the cloud; lengths in metres.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+from scipy.spatial import cKDTree
+
+from ..grasping.collision import gripper_gripper_collision
+from ..grasping.quality import FC_EPS, contact_wrenches, epsilon_quality
+from ..gripper import GripperModel
+from ..status import GraspNodesError, Status
+
+
+@dataclass(frozen=True)
+class Candidates:
+    """One arm's ranked candidates."""
+    poses: np.ndarray          # (N,4,4)
+    widths: np.ndarray         # (N,)
+    global_energy: np.ndarray  # (N,)
+    part_energy: np.ndarray    # (N,)
+
+    def __post_init__(self):
+        n = len(self.poses)
+        if np.asarray(self.poses).shape[1:] != (4, 4) or any(len(a) != n for a in
+                                                             (self.widths, self.global_energy, self.part_energy)):
+            raise ValueError("candidate arrays must have matching lengths and (N,4,4) poses")
+
+
+@dataclass(frozen=True)
+class PairConfig:
+    max_global_energy: float = np.inf
+    max_part_energy: float = np.inf
+    collision_margin_m: float = 0.01
+    friction: float = 0.8
+    min_spacing_m: float = 0.0
+    max_pairs: int = 4096          # the product is cut to the best-ranked candidates beyond this
+
+    def validate(self) -> "PairConfig":
+        if not self.collision_margin_m >= 0 or not self.friction > 0 or self.max_pairs < 1:
+            raise ValueError("collision_margin_m >= 0, friction > 0 and max_pairs >= 1 are required")
+        return self
+
+
+@dataclass(frozen=True)
+class PairResult:
+    left: int                  # index into the left candidates
+    right: int
+    spacing_m: float
+    epsilon: float
+    pairs_considered: int
+    rejected_energy: int
+    rejected_collision: int
+    rejected_force_closure: int
+
+
+@dataclass(frozen=True)
+class CloudContacts:
+    points: np.ndarray         # (2,3) or fewer: contact per finger (+x first)
+    normals: np.ndarray        # (k,3), into the object
+
+
+def cloud_contacts(cloud: np.ndarray, tree: cKDTree, gripper: GripperModel, T: np.ndarray, width: float,
+                   k_normal: int = 16) -> CloudContacts:
+    """Where each finger meets the cloud when closing from ``width``; normals by local PCA."""
+    Tinv = np.linalg.inv(T)
+    P = cloud @ Tinv[:3, :3].T + Tinv[:3, 3]
+    hy, hz = gripper.pad_width / 2, gripper.pad_length / 2
+    slab = (np.abs(P[:, 1]) < hy) & (np.abs(P[:, 2]) < hz) & (np.abs(P[:, 0]) < width / 2)
+    pts, nrm = [], []
+    if slab.sum() >= 2:
+        idx = np.flatnonzero(slab)
+        for sign in (1.0, -1.0):
+            j = idx[np.argmax(sign * P[idx, 0])]
+            p = cloud[j]
+            _, nb = tree.query(p, k=min(k_normal, len(cloud)))
+            Q = cloud[np.atleast_1d(nb)] - cloud[np.atleast_1d(nb)].mean(0)
+            n = np.linalg.svd(Q, full_matrices=False)[2][-1]
+            inward = -sign * T[:3, 0]             # the +x finger pushes along -x
+            n = n if n @ inward >= 0 else -n
+            pts.append(p)
+            nrm.append(n)
+    return CloudContacts(np.array(pts).reshape(-1, 3), np.array(nrm).reshape(-1, 3))
+
+
+def _ranked_subset(c: Candidates, keep: np.ndarray, limit: int) -> np.ndarray:
+    idx = np.flatnonzero(keep)
+    return idx[np.argsort(c.global_energy[idx])][:limit]
+
+
+def select_pair(left: Candidates, right: Candidates, cloud: np.ndarray, gripper: GripperModel,
+                cfg: PairConfig = PairConfig()) -> PairResult:
+    """The best cooperative pair; raises GraspNodesError(NO_GRASP) with the rejection counts."""
+    cfg.validate()
+    cloud = np.asarray(cloud, float)
+    if cloud.ndim != 2 or cloud.shape[1] != 3 or len(cloud) < 10:
+        raise GraspNodesError(Status.INVALID_REQUEST, f"object cloud needs at least 10 points, got {cloud.shape}")
+    if len(left.poses) == 0 or len(right.poses) == 0:
+        raise GraspNodesError(Status.NO_GRASP, f"no candidates (left {len(left.poses)}, right {len(right.poses)})")
+    n_all = len(left.poses) * len(right.poses)
+
+    def energy_ok(c: Candidates):
+        return (c.global_energy <= cfg.max_global_energy) & (c.part_energy <= cfg.max_part_energy)
+
+    side = max(1, int(np.sqrt(cfg.max_pairs)))
+    li = _ranked_subset(left, energy_ok(left), side)
+    ri = _ranked_subset(right, energy_ok(right), side)
+    rejected_energy = n_all - int(energy_ok(left).sum()) * int(energy_ok(right).sum())
+    tree = cKDTree(cloud)
+    center = cloud.mean(0)
+    L = float(np.linalg.norm(cloud - center, axis=1).max()) or 1e-3
+    con_l = {i: cloud_contacts(cloud, tree, gripper, left.poses[i], left.widths[i]) for i in li}
+    con_r = {j: cloud_contacts(cloud, tree, gripper, right.poses[j], right.widths[j]) for j in ri}
+    surf_l = {i: cloud[tree.query(left.poses[i][:3, 3])[1]] for i in li}
+    surf_r = {j: cloud[tree.query(right.poses[j][:3, 3])[1]] for j in ri}
+    gamma = 2.0 / 3.0 * cfg.friction * 4e-3   # torsional friction of a ~4 mm pad patch
+    # Examine pairs by decreasing spacing: the first that passes both tests is the answer, and
+    # the rejection counts are those of the pairs examined before it.
+    pairs = [(float(np.linalg.norm(surf_l[i] - surf_r[j])), int(i), int(j)) for i in li for j in ri]
+    pairs = [p for p in pairs if p[0] >= cfg.min_spacing_m]
+    pairs.sort(key=lambda p: -p[0])
+    considered = rej_col = rej_fc = 0
+    best = None
+    for spacing, i, j in pairs:
+        considered += 1
+        col, _ = gripper_gripper_collision(gripper, left.poses[i], left.widths[i], gripper,
+                                           right.poses[j], right.widths[j], cfg.collision_margin_m)
+        if col:
+            rej_col += 1
+            continue
+        P = np.vstack([con_l[i].points, con_r[j].points])
+        N = np.vstack([con_l[i].normals, con_r[j].normals])
+        eps = 0.0
+        if len(P) == 4:
+            eps = epsilon_quality(contact_wrenches(P, N, cfg.friction, center, L, 8, np.full(4, gamma)))
+        if eps <= FC_EPS:
+            rej_fc += 1
+            continue
+        best = (i, j, spacing, eps)
+        break
+    if best is None:
+        raise GraspNodesError(Status.NO_GRASP,
+                              f"no cooperative pair: {n_all} pairs, energy rejected {rejected_energy}, "
+                              f"collision {rej_col}, force closure {rej_fc}")
+    return PairResult(best[0], best[1], best[2], best[3], considered, rejected_energy, rej_col, rej_fc)

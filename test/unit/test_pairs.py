@@ -1,0 +1,111 @@
+"""Dual-arm pair selection on an observed cloud: collision, 4-contact force closure, spacing."""
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from grasp_nodes.gripper import load_gripper
+from grasp_nodes.planning import Candidates, PairConfig, cloud_contacts, select_pair
+from grasp_nodes.status import GraspNodesError, Status
+
+R_DOWN = np.array([[1.0, 0, 0], [0, -1, 0], [0, 0, -1]])   # approach -z, close along x
+
+
+def box_cloud(ext=(0.04, 0.30, 0.10), n=6000, seed=0):
+    rng = np.random.default_rng(seed)
+    ext = np.asarray(ext)
+    pts = rng.uniform(-0.5, 0.5, size=(n, 3)) * ext
+    axis = rng.integers(0, 3, n)
+    pts[np.arange(n), axis] = np.sign(rng.uniform(-1, 1, n)) * ext[axis] / 2
+    pts[:, 2] += ext[2] / 2
+    return pts
+
+
+def top_grasp(y, z=0.08, x=0.0):
+    T = np.eye(4)
+    T[:3, :3] = R_DOWN
+    T[:3, 3] = [x, y, z]
+    return T
+
+
+def cands(ys, energies=None, part=None):
+    poses = np.array([top_grasp(y) for y in ys]).reshape(-1, 4, 4)
+    e = np.asarray(energies if energies is not None else np.zeros(len(ys)), float)
+    return Candidates(poses, np.full(len(ys), 0.045), e, np.asarray(part if part is not None else e, float))
+
+
+@pytest.fixture(scope="module")
+def gripper():
+    return load_gripper("baxter_electric")
+
+
+def test_cloud_contacts_on_a_box(gripper):
+    cloud = box_cloud()
+    from scipy.spatial import cKDTree
+    c = cloud_contacts(cloud, cKDTree(cloud), gripper, top_grasp(0.1), 0.045)
+    assert c.points.shape == (2, 3)
+    np.testing.assert_allclose(c.points[:, 0], [0.02, -0.02], atol=2e-3)
+    # normals point into the box: the +x finger's contact normal is along -x
+    assert c.normals[0, 0] < -0.9 and c.normals[1, 0] > 0.9
+
+
+def test_chooses_the_widest_valid_pair(gripper):
+    cloud = box_cloud()
+    left = cands([0.13, 0.05, 0.0])
+    right = cands([-0.13, -0.05])
+    res = select_pair(left, right, cloud, gripper)
+    assert (res.left, res.right) == (0, 0)
+    assert res.spacing_m == pytest.approx(0.26, abs=0.01)
+    assert res.epsilon > 0 and res.pairs_considered == 1
+
+
+def test_colliding_pairs_are_rejected(gripper):
+    cloud = box_cloud()
+    left = cands([0.02])
+    right = cands([0.0, -0.12])
+    res = select_pair(left, right, cloud, gripper)
+    assert res.right == 1 and res.rejected_collision == 0   # the wide one is examined first and passes
+    with pytest.raises(GraspNodesError) as e:
+        select_pair(cands([0.02]), cands([0.0]), cloud, gripper)
+    assert e.value.status == Status.NO_GRASP and "collision 1" in e.value.message
+
+
+def test_pairs_without_contacts_fail_force_closure(gripper):
+    cloud = box_cloud()
+    left = cands([0.13])
+    right = cands([-0.13])
+    right = Candidates(np.array([top_grasp(-0.13, x=0.2)]), right.widths, right.global_energy, right.part_energy)
+    with pytest.raises(GraspNodesError) as e:
+        select_pair(left, right, cloud, gripper)
+    assert "force closure 1" in e.value.message
+
+
+def test_energy_thresholds(gripper):
+    cloud = box_cloud()
+    left = cands([0.13, 0.05], energies=[5.0, -1.0])
+    right = cands([-0.13], energies=[-1.0])
+    res = select_pair(left, right, cloud, gripper, PairConfig(max_global_energy=0.0))
+    assert res.left == 1 and res.rejected_energy == 1
+    res = select_pair(cands([0.13]), cands([-0.13], part=[3.0]), cloud, gripper, PairConfig(max_part_energy=10.0))
+    assert res.left == 0
+    with pytest.raises(GraspNodesError, match="energy rejected 1"):
+        select_pair(cands([0.13]), cands([-0.13], part=[3.0]), cloud, gripper, PairConfig(max_part_energy=1.0))
+
+
+def test_mirrored_scene_gives_mirrored_choice(gripper):
+    cloud = box_cloud()
+    a = select_pair(cands([0.13, 0.02]), cands([-0.05, -0.13]), cloud, gripper)
+    mirrored = cloud * np.array([1, -1, 1])
+    b = select_pair(cands([0.13, 0.05]), cands([-0.02, -0.13]), mirrored, gripper)
+    assert a.spacing_m == pytest.approx(b.spacing_m, abs=0.01)
+
+
+def test_bad_input(gripper):
+    with pytest.raises(GraspNodesError) as e:
+        select_pair(cands([0.1]), cands([-0.1]), np.zeros((3, 3)), gripper)
+    assert e.value.status == Status.INVALID_REQUEST
+    with pytest.raises(GraspNodesError) as e:
+        select_pair(cands([]), cands([-0.1]), box_cloud(), gripper)
+    assert e.value.status == Status.NO_GRASP
+    with pytest.raises(ValueError):
+        Candidates(np.zeros((2, 4, 4)), np.zeros(1), np.zeros(2), np.zeros(2))
