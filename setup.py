@@ -9,6 +9,9 @@ NODES = [
     "instruction_parser",
     "bag_player",
     "scene_recorder",
+    "arm_ik",
+    "pair_selector",
+    "part_grounding",
 ]
 
 setup(

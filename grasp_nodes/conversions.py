@@ -312,3 +312,33 @@ def parsed_msg_to_dict(msg) -> dict:
                            "position": msg.position or None},
             "regions": [{"part": r.part or None, "split": r.split or None} for r in msg.regions],
             "confidence": msg.confidence, "backend": msg.backend}
+
+
+# --------------------------------------------------------------------------------------------
+# grasps
+def grasps_to_arrays(grasps) -> dict:
+    """grasp_msgs/Grasp[] -> dict of arrays: poses (N,4,4), widths, global_energy, part_energy,
+    score, arm (N,) and the common frame_id ('' when empty). All must share one frame."""
+    frames = {g.pose.header.frame_id for g in grasps}
+    if len(frames) > 1:
+        raise ConversionError(f"grasps are in several frames: {sorted(frames)}")
+    n = len(grasps)
+    out = {"poses": np.array([pose_to_matrix(g.pose.pose) for g in grasps]).reshape(n, 4, 4),
+           "frame_id": frames.pop() if frames else ""}
+    for k in ("width", "global_energy", "part_energy", "score"):
+        a = np.array([getattr(g, k) for g in grasps], dtype=np.float64)
+        if not np.all(np.isfinite(a)):
+            raise ConversionError(f"grasp {k} contains NaN or inf")
+        out["widths" if k == "width" else k] = a
+    out["arm"] = np.array([g.arm for g in grasps], dtype=np.uint8)
+    return out
+
+
+def arrays_to_grasps(poses, widths, global_energy, part_energy, score, arm: int, frame_id: str,
+                     stamp_ns: int) -> list:
+    from grasp_msgs.msg import Grasp
+    out = []
+    for T, w, ge, pe, s in zip(poses, widths, global_energy, part_energy, score):
+        out.append(Grasp(pose=matrix_to_pose_stamped(T, frame_id, stamp_ns), width=float(w), arm=int(arm),
+                         global_energy=float(ge), part_energy=float(pe), score=float(s)))
+    return out

@@ -96,3 +96,53 @@ def processes():
             if pr.p.poll() is None:
                 os.killpg(pr.p.pid, signal.SIGKILL)
                 pr.p.wait(5)
+
+
+class InProcess:
+    """Nodes under test in their own rclpy Context and domain, spun by a background executor,
+    plus a client node whose ``call`` sends a real Request and waits for the Response."""
+
+    def __init__(self, *node_factories, domain_id: int | None = None):
+        import rclpy
+        from rclpy.context import Context
+        from rclpy.executors import MultiThreadedExecutor
+        self.ctx = Context()
+        rclpy.init(context=self.ctx, domain_id=domain_id if domain_id is not None else next(ros_domain_ids))
+        self.nodes = []
+        try:
+            for f in node_factories:
+                self.nodes.append(f(self.ctx))
+        except BaseException:
+            self.close()
+            raise
+        self.client = rclpy.create_node("test_client", context=self.ctx)
+        self.ex = MultiThreadedExecutor(context=self.ctx)
+        for n in self.nodes + [self.client]:
+            self.ex.add_node(n)
+        import threading
+        self._t = threading.Thread(target=self.ex.spin, daemon=True)
+        self._t.start()
+        self._clients = {}
+
+    def call(self, srv_type, name: str, request, timeout: float = 30.0):
+        import threading
+        key = (srv_type, name)
+        if key not in self._clients:
+            cli = self.client.create_client(srv_type, name)
+            if not cli.wait_for_service(timeout_sec=timeout):
+                raise TimeoutError(f"service {name} not available")
+            self._clients[key] = cli
+        fut = self._clients[key].call_async(request)
+        done = threading.Event()
+        fut.add_done_callback(lambda _: done.set())
+        if not done.wait(timeout):
+            raise TimeoutError(f"no answer from {name} within {timeout} s")
+        return fut.result()
+
+    def close(self):
+        import rclpy
+        if hasattr(self, "ex"):
+            self.ex.shutdown()
+        for n in getattr(self, "nodes", []) + ([self.client] if hasattr(self, "client") else []):
+            n.destroy_node()
+        rclpy.try_shutdown(context=self.ctx)

@@ -1,14 +1,11 @@
 """instruction_parser in-process: real Request objects, statuses for good and bad input."""
 from __future__ import annotations
 
-import threading
-
 import pytest
 import rclpy
 from grasp_msgs.msg import ParsedInstruction
 from grasp_msgs.srv import ParseInstruction
-from rclpy.context import Context
-from rclpy.executors import MultiThreadedExecutor
+from rosharness import InProcess
 
 from grasp_nodes.nodes.common import ConfigError
 from grasp_nodes.nodes.instruction_parser import InstructionParser
@@ -16,32 +13,14 @@ from grasp_nodes.status import Status
 
 
 @pytest.fixture(scope="module")
-def graph(request):
-    from rosharness import ros_domain_ids
-    ctx = Context()
-    rclpy.init(context=ctx, domain_id=next(ros_domain_ids))
-    node = InstructionParser(context=ctx)
-    client_node = rclpy.create_node("parser_test_client", context=ctx)
-    ex = MultiThreadedExecutor(context=ctx)
-    ex.add_node(node)
-    ex.add_node(client_node)
-    t = threading.Thread(target=ex.spin, daemon=True)
-    t.start()
-    cli = client_node.create_client(ParseInstruction, "parse_instruction")
-    assert cli.wait_for_service(timeout_sec=10.0)
-    yield cli
-    ex.shutdown()
-    node.destroy_node()
-    client_node.destroy_node()
-    rclpy.shutdown(context=ctx)
+def graph():
+    g = InProcess(lambda ctx: InstructionParser(context=ctx))
+    yield g
+    g.close()
 
 
-def call(cli, text: str):
-    fut = cli.call_async(ParseInstruction.Request(text=text))
-    done = threading.Event()
-    fut.add_done_callback(lambda _: done.set())
-    assert done.wait(20.0), "no answer from parse_instruction"
-    return fut.result()
+def call(graph, text: str):
+    return graph.call(ParseInstruction, "parse_instruction", ParseInstruction.Request(text=text))
 
 
 def test_single_arm(graph):
@@ -84,11 +63,6 @@ def test_bad_input_answers_with_status(graph, text, status):
 
 
 def test_bad_config_fails_fast():
-    from rosharness import ros_domain_ids
-    ctx = Context()
-    rclpy.init(context=ctx, domain_id=next(ros_domain_ids))
-    try:
-        with pytest.raises(ConfigError, match="backend"):
-            InstructionParser(context=ctx, parameter_overrides=[rclpy.parameter.Parameter("backend", value="gpt")])
-    finally:
-        rclpy.shutdown(context=ctx)
+    with pytest.raises(ConfigError, match="backend"):
+        InProcess(lambda ctx: InstructionParser(
+            context=ctx, parameter_overrides=[rclpy.parameter.Parameter("backend", value="gpt")]))

@@ -8,24 +8,7 @@ from grasp_nodes.gripper import load_gripper
 from grasp_nodes.planning import Candidates, PairConfig, cloud_contacts, select_pair
 from grasp_nodes.status import GraspNodesError, Status
 
-R_DOWN = np.array([[1.0, 0, 0], [0, -1, 0], [0, 0, -1]])   # approach -z, close along x
-
-
-def box_cloud(ext=(0.04, 0.30, 0.10), n=6000, seed=0):
-    rng = np.random.default_rng(seed)
-    ext = np.asarray(ext)
-    pts = rng.uniform(-0.5, 0.5, size=(n, 3)) * ext
-    axis = rng.integers(0, 3, n)
-    pts[np.arange(n), axis] = np.sign(rng.uniform(-1, 1, n)) * ext[axis] / 2
-    pts[:, 2] += ext[2] / 2
-    return pts
-
-
-def top_grasp(y, z=0.08, x=0.0):
-    T = np.eye(4)
-    T[:3, :3] = R_DOWN
-    T[:3, 3] = [x, y, z]
-    return T
+from geometry_fixtures import box_cloud, top_grasp  # noqa: E402
 
 
 def cands(ys, energies=None, part=None):

@@ -1,0 +1,137 @@
+"""arm_ik: service solve_ik (grasp_msgs/srv/SolveIK) for Baxter's two arms.
+
+Targets are grasp poses (grasp frame of grasp_nodes.gripper) in the base frame; each is solved
+with its pre-grasp (backed off along the approach axis) by damped least squares on the
+configuration manifold, within joint limits, rejecting self- and table collisions. Targets of
+two arms are solved in order with the first arm's solution kept, so arm-arm collisions count.
+"""
+from __future__ import annotations
+
+import threading
+from dataclasses import dataclass
+
+import numpy as np
+from grasp_msgs.msg import Grasp
+from grasp_msgs.srv import SolveIK
+from rclpy.callback_groups import MutuallyExclusiveCallbackGroup
+from rclpy.node import Node
+from sensor_msgs.msg import JointState
+
+from .. import conversions as cv
+from ..kinematics import IKConfig, load_cell_model, solve_grasp_ik
+from ..status import GraspNodesError, Status
+from .common import ConfigError, declare, guarded, run
+
+ARM_NAMES = {Grasp.LEFT: "left", Grasp.RIGHT: "right"}
+
+
+@dataclass(frozen=True)
+class ArmIKConfig:
+    base_frame: str
+    gripper: str
+    ik: IKConfig
+
+    def validate(self) -> "ArmIKConfig":
+        try:
+            self.ik.validate()
+        except ValueError as e:
+            raise ConfigError(str(e)) from None
+        return self
+
+
+class ArmIK(Node):
+    def __init__(self, **kwargs):
+        super().__init__("arm_ik", **kwargs)
+        self.cfg = ArmIKConfig(
+            base_frame=declare(self, "base_frame", "base", "frame of the targets", read_only=True),
+            gripper=declare(self, "gripper", "baxter_electric", "gripper model (config/grippers/<name>.yaml)",
+                            read_only=True),
+            ik=IKConfig(
+                max_iters=declare(self, "ik.max_iters", 150, "DLS iterations per seed", int_range=(1, 10000)),
+                num_seeds=declare(self, "ik.num_seeds", 8, "restarts from different seeds", int_range=(1, 100)),
+                damping=declare(self, "ik.damping", 1e-3, "DLS damping", float_range=(1e-9, 10.0)),
+                pos_tol_m=declare(self, "ik.pos_tol_m", 1e-3, "position tolerance, m", float_range=(1e-6, 0.1)),
+                rot_tol_rad=declare(self, "ik.rot_tol_rad", 1e-2, "orientation tolerance, rad",
+                                    float_range=(1e-6, 1.0)),
+                check_collisions=declare(self, "ik.check_collisions", True, "reject self/table collisions"),
+            ),
+        ).validate()
+        try:
+            self.cell = load_cell_model(self.cfg.gripper)
+        except (OSError, ValueError) as e:
+            raise ConfigError(f"cannot load the cell model: {e}") from None
+        self.data, self.gdata = self.cell.data()
+        self._lock = threading.Lock()
+        self.create_service(SolveIK, "solve_ik", guarded(self, SolveIK.Response, self._solve),
+                            callback_group=MutuallyExclusiveCallbackGroup())
+        self.get_logger().info(f"arm_ik ready: {self.cell.model.nq} joints, "
+                               f"{len(self.cell.collision.collisionPairs)} collision pairs, "
+                               f"{self.cfg.ik.num_seeds} seeds")
+
+    def _q0(self, seed: JointState) -> np.ndarray:
+        q = self.cell.q_neutral.copy()
+        if len(seed.name) != len(seed.position):
+            raise GraspNodesError(Status.INVALID_REQUEST, "seed joint names and positions differ in length")
+        for n, v in zip(seed.name, seed.position):
+            if not self.cell.model.existJointName(n):
+                raise GraspNodesError(Status.INVALID_REQUEST, f"seed names unknown joint {n!r}")
+            if not np.isfinite(v):
+                raise GraspNodesError(Status.INVALID_REQUEST, f"seed joint {n} is not finite")
+            q[self.cell.model.idx_qs[self.cell.model.getJointId(n)]] = v
+        return q
+
+    def _joint_state(self, arm: str, q: np.ndarray, stamp) -> JointState:
+        js = JointState(name=list(self.cell.arm_joint_names(arm)),
+                        position=[float(v) for v in q[self.cell.arm_q_idx[arm]]])
+        js.header.stamp = stamp
+        js.header.frame_id = self.cfg.base_frame
+        return js
+
+    def _solve(self, request, response) -> None:
+        if not request.targets:
+            raise GraspNodesError(Status.INVALID_REQUEST, "no targets")
+        if len(request.arms) != len(request.targets):
+            raise GraspNodesError(Status.INVALID_REQUEST,
+                                  f"{len(request.targets)} targets but {len(request.arms)} arms")
+        if not 0 <= request.pregrasp_offset_m < 1.0:
+            raise GraspNodesError(Status.INVALID_REQUEST, "pregrasp_offset_m must be in [0, 1) m")
+        arms = []
+        for a in request.arms:
+            if a not in ARM_NAMES:
+                raise GraspNodesError(Status.INVALID_REQUEST, f"arm must be Grasp.LEFT or Grasp.RIGHT, got {a}")
+            arms.append(ARM_NAMES[a])
+        if len(set(arms)) != len(arms):
+            raise GraspNodesError(Status.INVALID_REQUEST, "one target per arm")
+        targets = []
+        for t in request.targets:
+            cv.check_frame(t.header.frame_id, self.cfg.base_frame, "target pose")
+            targets.append(cv.pose_to_matrix(t.pose))
+        cfg = IKConfig(**{**self.cfg.ik.__dict__, "pregrasp_offset_m": float(request.pregrasp_offset_m)})
+        with self._lock:
+            q = self._q0(request.seed)
+            sols = []
+            for arm, T in zip(arms, targets):
+                pre, grasp = solve_grasp_ik(self.cell, self.data, self.gdata, q, arm, T, cfg)
+                if not (pre.success and grasp.success):
+                    bad = grasp if pre.success else pre
+                    what = "grasp" if pre.success else "pre-grasp"
+                    detail = f" ({bad.collisions[0][0]} touches {bad.collisions[0][1]})" if bad.collisions else ""
+                    raise GraspNodesError(Status.NO_IK, f"{arm} arm: no IK for the {what}: {bad.reason}{detail}, "
+                                                        f"residual {bad.position_error_m:.3f} m")
+                sols.append((arm, pre, grasp))
+                q = grasp.q
+        stamp = request.targets[0].header.stamp
+        response.grasp_joints = [self._joint_state(a, g.q, stamp) for a, _, g in sols]
+        response.pregrasp_joints = [self._joint_state(a, p.q, stamp) for a, p, _ in sols]
+        response.position_error_m = [float(g.position_error_m) for _, _, g in sols]
+        response.orientation_error_rad = [float(g.orientation_error_rad) for _, _, g in sols]
+        response.status = int(Status.SUCCESS)
+        response.message = f"solved {len(sols)} target(s)"
+
+
+def main(args=None):
+    raise SystemExit(run(ArmIK, multithreaded=True, args=args))
+
+
+if __name__ == "__main__":
+    main()

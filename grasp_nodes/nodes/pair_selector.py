@@ -1,0 +1,100 @@
+"""pair_selector: service select_grasp_pair (grasp_msgs/srv/SelectGraspPair).
+
+Energy thresholds, inter-gripper collision (FCL, real gripper boxes, safety margin), 4-contact
+force closure on the object cloud, then the pair with the largest spacing on the surface.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+from grasp_msgs.msg import Grasp
+from grasp_msgs.srv import SelectGraspPair
+from rclpy.callback_groups import MutuallyExclusiveCallbackGroup
+from rclpy.node import Node
+
+from .. import conversions as cv
+from ..gripper import load_gripper
+from ..planning import Candidates, PairConfig, select_pair
+from ..status import GraspNodesError, Status
+from .common import ConfigError, declare, guarded, run
+
+
+@dataclass(frozen=True)
+class SelectorConfig:
+    gripper: str
+    pair: PairConfig
+
+    def validate(self) -> "SelectorConfig":
+        try:
+            self.pair.validate()
+        except ValueError as e:
+            raise ConfigError(str(e)) from None
+        return self
+
+
+class PairSelector(Node):
+    def __init__(self, **kwargs):
+        super().__init__("pair_selector", **kwargs)
+        self.cfg = SelectorConfig(
+            gripper=declare(self, "gripper", "baxter_electric", "gripper model name", read_only=True),
+            pair=PairConfig(
+                max_global_energy=declare(self, "max_global_energy", 1e9, "default global energy threshold"),
+                max_part_energy=declare(self, "max_part_energy", 1e9, "default part energy threshold"),
+                collision_margin_m=declare(self, "collision_margin_m", 0.01, "gripper-gripper clearance, m",
+                                           float_range=(0.0, 0.5)),
+                friction=declare(self, "friction", 0.8, "friction coefficient of the finger pads",
+                                 float_range=(0.01, 3.0)),
+                max_pairs=declare(self, "max_pairs", 4096, "most pairs examined", int_range=(1, 1_000_000)),
+            ),
+        ).validate()
+        try:
+            self.gripper = load_gripper(self.cfg.gripper)
+        except (OSError, ValueError) as e:
+            raise ConfigError(f"cannot load gripper: {e}") from None
+        self.create_service(SelectGraspPair, "select_grasp_pair",
+                            guarded(self, SelectGraspPair.Response, self._select),
+                            callback_group=MutuallyExclusiveCallbackGroup())
+        self.get_logger().info(f"pair_selector ready: gripper {self.gripper.name}, "
+                               f"margin {self.cfg.pair.collision_margin_m} m")
+
+    def _select(self, request, response) -> None:
+        left = cv.grasps_to_arrays(request.left_candidates)
+        right = cv.grasps_to_arrays(request.right_candidates)
+        cloud = cv.cloud_to_numpy(request.object_cloud, drop_invalid=False)
+        frame = request.object_cloud.header.frame_id
+        for side in (left, right):
+            if side["frame_id"] and side["frame_id"] != frame:
+                raise GraspNodesError(Status.INVALID_REQUEST,
+                                      f"candidates in frame {side['frame_id']!r}, cloud in {frame!r}")
+        d = self.cfg.pair
+        cfg = PairConfig(max_global_energy=request.max_global_energy or d.max_global_energy,
+                         max_part_energy=request.max_part_energy or d.max_part_energy,
+                         collision_margin_m=request.collision_margin_m, friction=d.friction,
+                         max_pairs=d.max_pairs)
+        try:
+            cfg.validate()
+        except ValueError as e:
+            raise GraspNodesError(Status.INVALID_REQUEST, str(e)) from None
+        res = select_pair(Candidates(left["poses"], left["widths"], left["global_energy"], left["part_energy"]),
+                          Candidates(right["poses"], right["widths"], right["global_energy"], right["part_energy"]),
+                          cloud, self.gripper, cfg)
+        response.left = request.left_candidates[res.left]
+        response.right = request.right_candidates[res.right]
+        response.left.arm, response.right.arm = Grasp.LEFT, Grasp.RIGHT
+        response.spacing_m = res.spacing_m
+        response.pairs_considered = res.pairs_considered
+        response.rejected_energy = res.rejected_energy
+        response.rejected_collision = res.rejected_collision
+        response.rejected_force_closure = res.rejected_force_closure
+        response.status = int(Status.SUCCESS)
+        response.message = (f"pair ({res.left}, {res.right}) spacing {res.spacing_m:.3f} m, "
+                            f"epsilon {res.epsilon:.4f}")
+
+
+def main(args=None):
+    raise SystemExit(run(PairSelector, multithreaded=True, args=args))
+
+
+if __name__ == "__main__":
+    main()
