@@ -11,6 +11,7 @@ NODES = [
     "scene_recorder",
     "arm_ik",
     "pair_selector",
+    "grasp_planner",
     "part_grounding",
 ]
 

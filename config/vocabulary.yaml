@@ -8,91 +8,132 @@
 #   synonyms:  words and phrases that name this category
 #   large:     true if the object is normally lifted with both arms (DUAL by default)
 #   default_part: the part grasped when the instruction names none (null: whole object)
+#   description: optional short gloss ("a mug: a drinking cup with a handle ..."); the parser
+#                embeds it to match words that are not synonyms
 # parts.<name>.synonyms: words that name a part, shared across categories
+# parts.<name>.description: optional short gloss of the part, embedded like the category ones
 categories:
   mug:
     parts: [body, handle]
     synonyms: [mug, cup, coffee mug, tea cup, teacup, coffee cup, beaker]
     large: false
     default_part: handle
+    description: "a mug: a drinking cup with a handle, for hot coffee or tea"
   pan:
     parts: [body, handle]
     synonyms: [pan, frying pan, skillet, saucepan, frypan, wok]
     large: false
     default_part: handle
+    description: "a pan: a shallow flat metal cooking pan with one long handle, for frying food on a stove"
   pot:
     parts: [body, handle, lid]
     repeated: [handle]
     synonyms: [pot, cooking pot, stockpot, casserole, dutch oven, cauldron]
     large: true
     default_part: handle
+    description: "a pot: a deep round cooking vessel with two side handles and a lid, for boiling soup or pasta"
   kettle:
     parts: [body, handle, spout, lid]
     synonyms: [kettle, teapot, tea kettle, water kettle]
     large: false
     default_part: handle
+    description: "a kettle: a vessel with a spout, a handle and a lid, for boiling water or brewing tea"
   knife:
     parts: [blade, handle]
     synonyms: [knife, kitchen knife, chef knife, cleaver, blade]
     large: false
     default_part: handle
+    description: "a knife: a hand tool with a thin metal blade and a handle, for cutting, slicing or stabbing"
   spatula:
     parts: [head, handle]
     synonyms: [spatula, turner, flipper, scraper]
     large: false
     default_part: handle
+    description: "a spatula: a kitchen utensil with a broad flat head on a long handle, for turning pancakes or burgers"
   hammer:
     parts: [head, handle]
     synonyms: [hammer, mallet, claw hammer]
     large: false
     default_part: handle
+    description: "a hammer: a tool with a heavy metal head on a handle, for driving nails or hitting things"
   bottle:
     parts: [body, cap]
     synonyms: [bottle, water bottle, flask, jar]
     large: false
     default_part: cap
+    description: "a bottle: a container with a narrow neck and a cap, for carrying water, wine, milk or other drinks"
   bowl:
     parts: [body, rim]
     synonyms: [bowl, dish, soup bowl, salad bowl]
     large: false
     default_part: rim
+    description: "a bowl: a small round deep dish, for serving soup, cereal, salad or dessert"
   basin:
     parts: [body, rim]
     synonyms: [basin, washbasin, tub, wash tub, sink bowl]
     large: true
     default_part: rim
+    description: "a basin: a large open tub or sink that holds water, for washing or bathing"
   keyboard:
     parts: [base, keys]
     synonyms: [keyboard, computer keyboard, keypad]
     large: true
     default_part: base
+    description: "a keyboard: a computer input device with rows of keys to press"
   laptop:
     parts: [base, screen]
     synonyms: [laptop, notebook computer, notebook, macbook]
     large: true
     default_part: base
+    description: "a laptop: a notebook computer that folds open, with a screen and a keyboard"
   tray:
     parts: [base, handle]
     repeated: [handle]
     synonyms: [tray, serving tray, platter, box, crate]
     large: true
     default_part: handle
+    description: "a tray: a flat platter with raised edges and two handles, used to carry plates, cups and food"
   screwdriver:
     parts: [handle, shaft]
     synonyms: [screwdriver, driver]
     large: false
     default_part: handle
+    description: "a screwdriver: a hand tool with a handle and a thin metal shaft whose tip turns screws"
 parts:
-  handle: {synonyms: [handle, handles, grip, handgrip, hand grip, lug, lugs, ear, ears, haft, hilt, helve]}
-  body: {synonyms: [body, side, sides, wall, outside, main part, belly]}
-  lid: {synonyms: [lid, cover, top cover]}
-  spout: {synonyms: [spout, nozzle, beak, snout]}
-  blade: {synonyms: [blade, edge, cutting edge]}
-  head: {synonyms: [head, end, face, business end]}
-  cap: {synonyms: [cap, top, stopper, cork, screw cap]}
-  rim: {synonyms: [rim, edge, lip, brim, border]}
-  base: {synonyms: [base, bottom, bottom half, chassis, body, frame]}
-  keys: {synonyms: [keys, keycaps, buttons]}
-  screen: {synonyms: [screen, display, monitor, lid]}
-  shaft: {synonyms: [shaft, stem, rod, tip]}
+  handle:
+    synonyms: [handle, handles, grip, handgrip, hand grip, lug, lugs, ear, ears, haft, hilt, helve]
+    description: "the handle: the part you hold it by with your hand"
+  body:
+    synonyms: [body, side, sides, wall, outside, main part, belly]
+    description: "the body: the main outer part of the object"
+  lid:
+    synonyms: [lid, cover, top cover]
+    description: "the lid: the removable cover on top of a container"
+  spout:
+    synonyms: [spout, nozzle, beak, snout]
+    description: "the spout: the narrow tube that liquid is poured out of"
+  blade:
+    synonyms: [blade, edge, cutting edge]
+    description: "the blade: the thin flat metal cutting part"
+  head:
+    synonyms: [head, end, face, business end]
+    description: "the head: the wide or heavy working end, at the far end of the handle"
+  cap:
+    synonyms: [cap, top, stopper, cork, screw cap]
+    description: "the cap: the small screw-on top that seals the opening"
+  rim:
+    synonyms: [rim, edge, lip, brim, border]
+    description: "the rim: the round upper edge around the opening"
+  base:
+    synonyms: [base, bottom, bottom half, chassis, body, frame]
+    description: "the base: the bottom part that it rests on"
+  keys:
+    synonyms: [keys, keycaps, buttons]
+    description: "the keys: the buttons you press"
+  screen:
+    synonyms: [screen, display, monitor, lid]
+    description: "the screen: the flat display that shows the picture"
+  shaft:
+    synonyms: [shaft, stem, rod, tip]
+    description: "the shaft: the long thin metal rod"
 colours: [red, green, blue, yellow, white, black, grey, gray, orange, purple, pink, brown, silver]

@@ -21,6 +21,7 @@ class Category:
     synonyms: tuple[str, ...] = ()
     large: bool = False
     default_part: str | None = None
+    description: str | None = None   # optional gloss the parser embeds ("a mug: a drinking cup ...")
 
     def part_index(self, part: str) -> int:
         return self.parts.index(part)
@@ -31,6 +32,7 @@ class Vocabulary:
     categories: dict[str, Category]
     part_synonyms: dict[str, tuple[str, ...]]
     colours: tuple[str, ...] = field(default=())
+    part_descriptions: dict[str, str] = field(default_factory=dict)   # optional, per part name
 
     @property
     def category_names(self) -> tuple[str, ...]:
@@ -45,10 +47,13 @@ def parse_vocabulary(data: dict) -> Vocabulary:
     """Build and validate a Vocabulary from the YAML structure; raises ValueError."""
     if not isinstance(data, dict) or "categories" not in data or "parts" not in data:
         raise ValueError("vocabulary needs top-level 'categories' and 'parts'")
-    parts = {}
+    parts, part_desc = {}, {}
     for name, spec in data["parts"].items():
         syn = tuple((spec or {}).get("synonyms", [])) or (name,)
         parts[str(name)] = syn
+        d = _description((spec or {}).get("description"), f"part {name!r}")
+        if d:
+            part_desc[str(name)] = d
     cats = {}
     for name, spec in data["categories"].items():
         cparts = tuple(spec.get("parts", []))
@@ -65,8 +70,17 @@ def parse_vocabulary(data: dict) -> Vocabulary:
             if r not in cparts:
                 raise ValueError(f"category {name!r}: repeated part {r!r} is not one of its parts")
         cats[str(name)] = Category(str(name), cparts, rep, tuple(spec.get("synonyms", [name])),
-                                   bool(spec.get("large", False)), dp)
-    return Vocabulary(cats, parts, tuple(data.get("colours", [])))
+                                   bool(spec.get("large", False)), dp,
+                                   _description(spec.get("description"), f"category {name!r}"))
+    return Vocabulary(cats, parts, tuple(data.get("colours", [])), part_desc)
+
+
+def _description(value, what: str) -> str | None:
+    if value is None:
+        return None
+    if not isinstance(value, str):
+        raise ValueError(f"{what}: description must be a string")
+    return value.strip() or None
 
 
 @functools.lru_cache(maxsize=8)

@@ -116,7 +116,7 @@ class InProcess:
             self.close()
             raise
         self.client = rclpy.create_node("test_client", context=self.ctx)
-        self.ex = MultiThreadedExecutor(context=self.ctx)
+        self.ex = MultiThreadedExecutor(num_threads=8, context=self.ctx)
         for n in self.nodes + [self.client]:
             self.ex.add_node(n)
         import threading

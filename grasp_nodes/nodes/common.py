@@ -70,7 +70,7 @@ def run(node_factory: Callable[[], Node], multithreaded: bool = False, after_spi
         except ConfigError as e:
             rclpy.logging.get_logger("grasp_nodes").error(f"invalid configuration: {e}")
             return 2
-        executor = MultiThreadedExecutor() if multithreaded else SingleThreadedExecutor()
+        executor = MultiThreadedExecutor(num_threads=4) if multithreaded else SingleThreadedExecutor()
         executor.add_node(node)
         try:
             executor.spin()

@@ -24,12 +24,21 @@ from .result import ParseResult, failure, regions_for
 
 log = logging.getLogger(__name__)
 
-# Thresholds chosen by leave-one-out on the vocabulary's own synonyms plus 30 non-vocabulary
-# household objects (docs/parser.md, "Calibration"); the held-out evaluation split was not used.
-OBJECT_THRESHOLD = 0.65
-PART_THRESHOLD = 0.55
+# Thresholds chosen on benchmarks/data/parser_calibration.yaml (hand-written words disjoint
+# from the evaluation set; ``python -m grasp_nodes.parsing.calibrate`` reruns the sweep).  The
+# held-out evaluation split was not used.  Scores are "mixed" similarities: the mean of the best
+# synonym cosine and the description cosine (docs/parser.md, "Unseen words").
+OBJECT_THRESHOLD = 0.44
+OBJECT_MARGIN = 0.06          # best category minus the runner-up
+PART_THRESHOLD = 0.36
+# raw synonym cosines at or above these are accepted as before (no description needed)
+SYNONYM_OBJECT_THRESHOLD = 0.65
+SYNONYM_PART_THRESHOLD = 0.55
 # an unknown word ending in a category word ("stewpot") needs only this much similarity
-COMPOUND_THRESHOLD = 0.45
+COMPOUND_THRESHOLD = 0.40
+# the query side: an unknown object phrase is embedded in these contexts and averaged
+OBJECT_TEMPLATES = ("a {}", "pick up the {}")
+PART_CONTEXT = "the {} of a {}"
 
 _MODIFIER_SKIP = (L.DETERMINERS | L.FILLER_ADJ | L.PARTICLES | set(L.SIZE_WORDS)
                   | set(L.POSITION_WORDS) | {"me", "us", "you", "both", "two", "pair", "one", "of"})
@@ -83,6 +92,7 @@ class EmbeddedParser:
         self.vocab = vocabulary or load_vocabulary()
         self.object_threshold = float(object_threshold)
         self.part_threshold = float(part_threshold)
+        self.object_margin = OBJECT_MARGIN
         self.max_chars = int(max_chars)
         self.use_embeddings = bool(use_embeddings)
         self._raw_embedder = embedder
@@ -90,6 +100,8 @@ class EmbeddedParser:
         self._cache_dir = cache_dir
         self._cat_index: PhraseIndex | None = None
         self._part_index: PhraseIndex | None = None
+        self._cat_desc_index: PhraseIndex | None = None
+        self._part_desc_index: PhraseIndex | None = None
         self._embed_error: str | None = None
         self._build_lexicon()
 
@@ -162,9 +174,56 @@ class EmbeddedParser:
                 for s in dict.fromkeys((part, *syns)):
                     pphr.append(s)
                     plab.append(part)
-            self._cat_index = self.embedder.index(phrases, labels)
-            self._part_index = self.embedder.index(pphr, plab)
+            dphr, dlab = [], []
+            for cat in self.vocab.categories.values():
+                if getattr(cat, "description", None):
+                    dphr.append(cat.description)
+                    dlab.append(cat.name)
+            pdesc = getattr(self.vocab, "part_descriptions", None) or {}
+            pdphr = [pdesc[p] for p in self.vocab.part_synonyms if pdesc.get(p)]
+            pdlab = [p for p in self.vocab.part_synonyms if pdesc.get(p)]
+            part_index = self.embedder.index(pphr, plab)
+            self._cat_desc_index = self.embedder.index(dphr, dlab) if dphr else None
+            self._part_desc_index = self.embedder.index(pdphr, pdlab) if pdphr else None
+            self._part_index = part_index
+            self._cat_index = self.embedder.index(phrases, labels)   # set last: the "built" flag
         return self._cat_index, self._part_index
+
+    def _template_vector(self, phrase: str):
+        import numpy as np
+        v = self.embedder.encode([t.format(phrase) for t in OBJECT_TEMPLATES]).mean(axis=0)
+        return v / max(float(np.linalg.norm(v)), 1e-12)
+
+    def category_scores(self, phrase: str, head: str | None = None) -> tuple[dict, dict]:
+        """(mixed, raw) similarity of an unknown object phrase to every category.
+
+        raw = best cosine of the bare phrase (or its head word) to a category's synonyms, as in
+        earlier versions; mixed = mean of the best synonym cosine and the description cosine of
+        the phrase embedded in ``OBJECT_TEMPLATES`` (averaged); categories without a
+        description score their synonym cosine only."""
+        cat_index, _ = self._indices()
+        queries = [phrase] + ([head] if head and head != phrase else [])
+        raw: dict[str, float] = {}
+        for v in self.embedder.encode(queries):
+            for k, sc in cat_index.scores(v).items():
+                raw[k] = max(raw.get(k, -1.0), sc)
+        q = self._template_vector(phrase)
+        syn = cat_index.scores(q)
+        desc = self._cat_desc_index.scores(q) if self._cat_desc_index is not None else {}
+        mixed = {k: (0.5 * syn[k] + 0.5 * desc[k]) if k in desc else syn[k] for k in syn}
+        return mixed, raw
+
+    def part_scores(self, phrase: str, cat: Category) -> tuple[dict, dict]:
+        """(mixed, raw) similarity of a part phrase to the parts of ``cat``: raw = best cosine to
+        the part's synonyms; mixed = mean of that and the cosine between "the <phrase> of a
+        <category>" and the part's description."""
+        _, part_index = self._indices()
+        v, vc = self.embedder.encode([phrase, PART_CONTEXT.format(phrase, cat.name)])
+        raw = part_index.scores(v, allowed=cat.parts)
+        desc = (self._part_desc_index.scores(vc, allowed=cat.parts)
+                if self._part_desc_index is not None else {})
+        mixed = {k: (0.5 * raw[k] + 0.5 * desc[k]) if k in desc else raw[k] for k in raw}
+        return mixed, raw
 
     def warm_up(self) -> None:
         """Load the embedder and the vocabulary embeddings now (a ROS node calls this at start)."""
@@ -212,8 +271,14 @@ class EmbeddedParser:
         if not any(t.isalpha() for t in raw):
             return failure(Status.INVALID_REQUEST, "instruction contains no words")
         ctx = _Ctx(checked, raw, list(raw))
+        colours = {w for k, e in self._table.items() if e["colour"] for w in k}
         for i, t in enumerate(raw):
+            if self._is_compound(t):
+                continue                 # "saucepot" = sauce + pot, not a typo of "saucepan"
             c = self._speller.correct(t)
+            if c is not None and c.corrected in colours and not (
+                    i + 1 < len(raw) and raw[i + 1].isalpha() and raw[i + 1] not in self._function_words):
+                continue                 # a colour cannot head a noun phrase: "the salver" != silver
             if c is not None:
                 ctx.toks[i] = c.corrected
                 ctx.corrections.append(c)
@@ -484,6 +549,17 @@ class EmbeddedParser:
                                                       for c in ctx.corrections))
         return m.cats[0], m.surface, m, conf
 
+    def _is_compound(self, tok: str) -> bool:
+        """An unknown token made of a dictionary word and a category word ("saucepot")."""
+        if (tok,) in self._table or tok in self._dictionary:
+            return False
+        for key, e in self._table.items():
+            if len(key) == 1 and e["cats"] and len(key[0]) >= 3 and tok.endswith(key[0]):
+                rest = tok[:-len(key[0])]
+                if len(rest) >= 3 and rest in L.english_words():
+                    return True
+        return False
+
     def _compound_head(self, tok: str) -> str | None:
         """The category whose single-word name ends ``tok`` (at least 3 letters left over)."""
         best = None
@@ -515,7 +591,8 @@ class EmbeddedParser:
         if self._looks_foreign(ctx):
             return failure(Status.INVALID_REQUEST, "instruction does not look like English",
                            object_phrase=phrase)
-        if slot[1] - slot[0] == 1:          # an object noun is expected here ("bowel" -> bowl)
+        if slot[1] - slot[0] == 1 and not self._is_compound(ctx.toks[slot[0]]):
+            # an object noun is expected here ("bowel" -> bowl)
             c = self._speller.correct(ctx.toks[slot[0]], candidates=self._cat_words,
                                       use_dictionary=False)
             if c is not None:
@@ -526,34 +603,60 @@ class EmbeddedParser:
             return failure(Status.UNKNOWN_OBJECT, f"unknown object '{phrase}' (embeddings disabled); "
                            f"known: {', '.join(self.vocab.category_names)}", object_phrase=phrase)
         try:
-            cat_index, _ = self._indices()
-            queries = [phrase] + ([ctx.raw[slot[1] - 1]] if slot[1] - slot[0] > 1 else [])
-            vecs = self.embedder.encode(queries)
+            head_word = ctx.raw[slot[1] - 1] if slot[1] - slot[0] > 1 else None
+            mixed, raw = self.category_scores(phrase, head_word)
         except Exception as exc:   # embedder unavailable: say so, do not guess
             self._embed_error = f"{type(exc).__name__}: {exc}"
             log.warning(f"embedding unavailable: {self._embed_error}")
             return failure(Status.UNKNOWN_OBJECT, f"unknown object '{phrase}' and the embedding "
                            f"model is unavailable ({self._embed_error})", object_phrase=phrase)
-        scores: dict[str, float] = {}
-        for v in vecs:
-            for k, s in cat_index.scores(v).items():
-                scores[k] = max(scores.get(k, -1.0), s)
+        # context: a part named for the target must be a part of the category ("by its blade")
+        allowed = self._categories_with_named_parts(ctx, slot)
+        scores = {k: v for k, v in mixed.items() if k in allowed} or mixed
         ranked = sorted(scores.items(), key=lambda kv: -kv[1])
         name, sim = ranked[0]
+        margin = sim - (ranked[1][1] if len(ranked) > 1 else 0.0)
+        raw_ranked = sorted(((k, v) for k, v in raw.items() if k in scores), key=lambda kv: -kv[1])
+        accept = sim >= self.object_threshold and margin >= self.object_margin
+        if not accept and raw_ranked and raw_ranked[0][1] >= SYNONYM_OBJECT_THRESHOLD:
+            name, sim, accept = raw_ranked[0][0], raw_ranked[0][1], True   # a near-synonym
         head = self._compound_head(ctx.toks[slot[1] - 1])
-        if sim < self.object_threshold and head is not None and scores.get(head, 0.0) >= COMPOUND_THRESHOLD:
-            # English compounds are head-final: "stewpot" is a pot, "sledgehammer" a hammer
+        if not accept and head is not None and head in scores and scores[head] >= COMPOUND_THRESHOLD \
+                and scores[head] >= sim - self.object_margin:
+            # English compounds are head-final: "stewpot" is a pot, "sledgehammer" a hammer;
+            # unless the embedding clearly prefers another category
             ctx.notes.append(f"'{phrase}' read as a compound of '{head}' ({scores[head]:.2f})")
             m = Mention(slot[0], slot[1], phrase, (head,))
             return head, phrase, m, min(0.7, float(scores[head]) + 0.1)
-        if sim < self.object_threshold:
+        if not accept:
             near = ", ".join(f"{n} ({s:.2f})" for n, s in ranked[:3])
             return failure(Status.UNKNOWN_OBJECT,
                            f"unknown object '{phrase}'; nearest known categories: {near}",
                            object_phrase=phrase, confidence=float(max(sim, 0.0)))
-        ctx.notes.append(f"'{phrase}' matched {name} by embedding ({sim:.2f})")
+        ctx.notes.append(f"'{phrase}' matched {name} by embedding ({sim:.2f}, margin {margin:.2f})")
         m = Mention(slot[0], slot[1], phrase, (name,))
-        return name, phrase, m, float(sim)
+        # confidence: 0.6 at the threshold, rising with the similarity (at most 0.95)
+        return name, phrase, m, float(min(0.95, 0.6 + max(0.0, sim - self.object_threshold)))
+
+    def _categories_with_named_parts(self, ctx: _Ctx, slot: tuple[int, int]) -> set[str]:
+        """Categories that have the lexicon part(s) named after the object slot ("by its blade")."""
+        t = ctx.toks
+        cats = set(self.vocab.categories)
+        for i in range(slot[1], len(t)):
+            if t[i] not in L.PART_PREPS:
+                continue
+            j = i + 1
+            while j < len(t) and (t[j] in L.DETERMINERS or t[j] in ("both", "two", "pair")):
+                j += 1
+            for n in range(min(self._max_n, len(t) - j), 0, -1):
+                e, _ = self._lookup(tuple(t[j:j + n]))
+                if e is None:
+                    continue
+                if e["parts"] and not e["cats"] and (j + n >= len(t) or not self._is_noun(t[j + n])):
+                    ps = set(e["parts"])
+                    cats = {c for c in cats if set(self.vocab.categories[c].parts) & ps}
+                break
+        return cats
 
     # -- parts ----------------------------------------------------------------
     def _owner(self, ctx: _Ctx, pm: Mention, mentions: list[Mention], target: Mention) -> Mention | None:
@@ -590,9 +693,21 @@ class EmbeddedParser:
             owner = self._owner(ctx, pm, mentions, target)
             if owner is not None and owner is not target and owner.cats[:1] != target.cats[:1]:
                 continue                          # a part of a reference object
+            if any(o.start == pm.end and o.is_part and not o.is_cat for o in mentions):
+                continue                          # "the blade end": English compounds are head-final
             names = [p for p in cat.parts if p in pm.parts]
-            if not names:       # a known part word this category lacks: say so, do not guess
-                return self._no_part(cat, pm.surface)
+            if not names:
+                # a known part word this category lacks: a bare part name ("the bottle by its
+                # handle") is NO_PART, no guessing; a synonym or a modified one ("the top" of a
+                # kettle, "the sharp side" of a knife) may still fit one of its parts by meaning
+                mods = self._part_modifiers(ctx, pm, mentions)
+                bare = not mods and all((L.singular(w) or w) in self.vocab.part_synonyms or
+                                        w in self.vocab.part_synonyms for w in t[pm.start:pm.end])
+                part = None if bare else self._embed_part(
+                    ctx, " ".join(ctx.raw[mods[0] if mods else pm.start:pm.end]), cat, strict=True)
+                if part is None:
+                    return self._no_part(cat, pm.surface)
+                names = [part]
             before = t[max(0, pm.start - 2):pm.start]
             twice = (pm.plural or "both" in before or "two" in before) and names[0] in cat.repeated
             found.append((names[0], twice))
@@ -624,6 +739,18 @@ class EmbeddedParser:
             ctx.notes.append(f"more than two parts named; using {out[0]} and {out[1]}")
             out = out[:2]
         return tuple(out)
+
+    def _part_modifiers(self, ctx: _Ctx, pm: Mention, mentions) -> list[int]:
+        """Indices of the unknown pre-modifiers of a part mention ("the *sharp* side")."""
+        t = ctx.toks
+        covered = {j for m in mentions for j in range(m.start, m.end)}
+        out, j = [], pm.start - 1
+        while j >= 0 and len(out) < 2 and t[j].isalpha() and j not in covered \
+                and t[j] not in L.DETERMINERS and t[j] not in L.PART_PREPS and t[j] not in L.POLITE \
+                and t[j] not in L.NEGATORS and L.verb_lemma(t[j], L.GRASP_VERBS) is None:
+            out.insert(0, j)
+            j -= 1
+        return out
 
     def _unresolved_part_phrases(self, ctx: _Ctx, mentions, target: Mention) -> list[tuple[int, int]]:
         t = ctx.toks
@@ -657,18 +784,19 @@ class EmbeddedParser:
         if not self.use_embeddings:
             return None
         try:
-            _, part_index = self._indices()
-            v = self.embedder.encode([phrase])[0]
+            mixed, raw = self.part_scores(phrase, cat)
         except Exception as exc:
             self._embed_error = f"{type(exc).__name__}: {exc}"
             log.warning(f"embedding unavailable: {self._embed_error}")
             return None
-        ranked = part_index.ranked(v, allowed=cat.parts)
-        if not ranked:
+        if not mixed:
             return None
-        name, sim = ranked[0]
-        thr = self.part_threshold + (0.1 if strict else 0.0)
-        if sim < thr:
+        extra = 0.1 if strict else 0.0
+        name, sim = max(mixed.items(), key=lambda kv: kv[1])
+        rname, rsim = max(raw.items(), key=lambda kv: kv[1])
+        if rsim >= SYNONYM_PART_THRESHOLD + extra:
+            name, sim = rname, rsim               # a near-synonym of a part word
+        elif sim < self.part_threshold + extra:
             return None
         ctx.notes.append(f"part '{phrase}' matched {name} by embedding ({sim:.2f})")
         ctx.confidence = min(ctx.confidence, float(sim))

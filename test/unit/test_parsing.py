@@ -258,8 +258,38 @@ def test_embedding_maps_unseen_part_words(minilm_heldout, minilm):
 
 
 def test_compound_head_rule(minilm):
-    r = minilm.parse("grab the stewpot")       # MiniLM alone puts it below the threshold
-    assert r.ok and r.object == "pot" and "compound" in r.message, r.message
+    r = minilm.parse("grab the stewpot")       # the description mix or the compound rule
+    assert r.ok and r.object == "pot" and ("compound" in r.message or "embedding" in r.message), r.message
+
+
+def test_compound_is_not_a_typo(minilm):
+    assert minilm._is_compound("saucepot") and not minilm._is_compound("saucepan")
+    r = minilm.parse("grab the saucepot")
+    assert "corrected" not in r.message, r.message
+
+
+def test_colour_correction_needs_a_head_noun(lex):
+    r = lex.parse("lift the salver")           # not "lift the silver"
+    assert r.status != Status.INVALID_REQUEST and "silver" not in r.message, r.message
+    assert lex.parse("grab the silvr mug").attributes["colour"] == "silver"
+
+
+def test_embedding_uses_descriptions_and_calibration_data(minilm):
+    from grasp_nodes.parsing.calibrate import load, object_accuracy
+    data = load()
+    acc, fa, _ = object_accuracy(minilm, dict(list(data["objects"].items())[:10]))
+    assert acc >= 0.3                            # smoke test: the sweep runs on real data
+    mixed, raw = minilm.category_scores("cookpot")
+    assert max(mixed, key=mixed.get) == "pot"
+
+
+def test_part_by_description_and_head_final_part_compound(minilm):
+    r = minilm.parse("grab the laptop by its touchscreen")
+    assert r.ok and r.parts == ("screen",), r.message
+    r = minilm.parse("grab the hammer by the claw end")      # "end" heads the compound
+    assert r.ok and r.parts == ("head",), r.message
+    r = minilm.parse("grab the bottle by its handle")         # a bare part name: no guessing
+    assert r.status == Status.NO_PART
 
 
 @pytest.mark.parametrize("text", ["grab the banana", "pick up the stapler", "lift the teddy bear"])
