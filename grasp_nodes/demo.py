@@ -9,66 +9,18 @@ from __future__ import annotations
 import argparse
 import json
 import os
-import shutil
-import signal
-import subprocess
-import sys
 import threading
 import time
 from pathlib import Path
 
-from .paths import bags_dir, config_dir
+from .bringup import Graph, graph_env
+from .paths import bags_dir
 
-NODES = ["instruction_parser"]
-
-
-def _exe(name: str) -> str:
-    here = Path(sys.executable).parent
-    for cand in (here / name, shutil.which(name)):
-        if cand and Path(cand).exists():
-            return str(cand)
-    raise FileNotFoundError(f"executable {name!r} not found next to {sys.executable} (run `make setup`)")
-
-
-def graph_env(domain_id: int) -> dict:
-    env = dict(os.environ)
-    env.update({"ROS_DOMAIN_ID": str(domain_id), "ROS_AUTOMATIC_DISCOVERY_RANGE": "LOCALHOST",
-                "FASTRTPS_DEFAULT_PROFILES_FILE": str(config_dir() / "dds" / "fastdds_localhost.xml"),
-                "HF_HUB_OFFLINE": "1", "TRANSFORMERS_OFFLINE": "1", "PYTHONUNBUFFERED": "1"})
-    return env
-
-
-class Graph:
-    """The node processes of one demo run (stopped with SIGINT, then killed if need be)."""
-
-    def __init__(self, env: dict, log_dir: Path):
-        self.env, self.log_dir, self.procs = env, log_dir, {}
-        log_dir.mkdir(parents=True, exist_ok=True)
-
-    def start(self, name: str, *ros_args: str) -> subprocess.Popen:
-        argv = [_exe(name), "--ros-args", "--params-file", str(config_dir() / "cell.yaml"), *ros_args]
-        fh = open(self.log_dir / f"{name}.log", "wb")
-        p = subprocess.Popen(argv, env=self.env, stdout=fh, stderr=subprocess.STDOUT, start_new_session=True)
-        self.procs[name] = p
-        return p
-
-    def stop(self) -> dict:
-        codes = {}
-        for name, p in self.procs.items():
-            if p.poll() is None:
-                p.send_signal(signal.SIGINT)
-        for name, p in self.procs.items():
-            try:
-                codes[name] = p.wait(15)
-            except subprocess.TimeoutExpired:
-                os.killpg(p.pid, signal.SIGKILL)
-                codes[name] = p.wait(5)
-        return codes
+NODES = [("instruction_parser", "")]
 
 
 def run_demo(bag: Path, out: Path, instruction: str | None = None, domain_id: int | None = None,
              timeout_s: float = 60.0) -> dict:
-    import numpy as np
     import rclpy
     from grasp_msgs.msg import SceneGroundTruth
     from grasp_msgs.srv import ParseInstruction
@@ -117,11 +69,10 @@ def run_demo(bag: Path, out: Path, instruction: str | None = None, domain_id: in
             time.sleep(0.02)
 
     try:
-        for n in NODES:
-            graph.start(n)
+        graph.start_graph(NODES)
         parse_cli = node.create_client(ParseInstruction, "parse_instruction")
         wait(parse_cli.service_is_ready, "the parse_instruction service", timeout_s)
-        graph.start("bag_player", "-p", f"bag_path:={bag}", "-p", "wait_for_subscribers:=1",
+        graph.start("bag_player", "", "-p", f"bag_path:={bag}", "-p", "wait_for_subscribers:=1",
                     "-p", "topics:=['/camera/color/image_raw','/scene/ground_truth','/instruction',"
                     "'/camera/aligned_depth_to_color/image_raw','/camera/color/camera_info','/camera/extrinsic']")
         wait(lambda: all(k in got for k in ("color", "gt", "instruction")), "the bag's first frame", timeout_s)

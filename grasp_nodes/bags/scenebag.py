@@ -6,8 +6,7 @@ back. Topic names come from config/cell.yaml (``topics``); they are written with
 from __future__ import annotations
 
 import importlib
-from dataclasses import dataclass, field
-from pathlib import Path
+from dataclasses import dataclass
 
 import numpy as np
 from rclpy.serialization import deserialize_message, serialize_message

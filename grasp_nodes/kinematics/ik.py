@@ -123,9 +123,13 @@ def solve_ik(cell: CellModel, data, q0: np.ndarray, arm: str, T_target: np.ndarr
             if pe < cfg.pos_tol_m and re < cfg.rot_tol_rad:
                 break
             J = pin.computeFrameJacobian(model, data, q, fid, pin.LOCAL)[:, vi]
-            Jlog = pin.Jlog6(M.actInv(target))
-            Je = Jlog @ J
-            dq = Je.T @ np.linalg.solve(Je @ Je.T + cfg.damping * np.eye(6), err)
+            Je = pin.Jlog6(M.actInv(target)) @ J
+            # Levenberg-Marquardt style damping grows with the error; steps limited to 0.4 rad
+            lam = cfg.damping + 1e-2 * float(err @ err)
+            dq = Je.T @ np.linalg.solve(Je @ Je.T + lam * np.eye(6), err)
+            n = np.linalg.norm(dq)
+            if n > 0.4:
+                dq *= 0.4 / n
             v = np.zeros(model.nv)
             v[vi] = cfg.step * dq
             q = pin.integrate(model, q, v)

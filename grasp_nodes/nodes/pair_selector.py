@@ -7,7 +7,6 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-import numpy as np
 from grasp_msgs.msg import Grasp
 from grasp_msgs.srv import SelectGraspPair
 from rclpy.callback_groups import MutuallyExclusiveCallbackGroup

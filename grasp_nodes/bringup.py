@@ -1,0 +1,115 @@
+"""Bring up the node graph as separate processes (our launcher where `ros2 launch` is absent).
+
+    python -m grasp_nodes.bringup [--nodes instruction_parser,arm_ik] [--domain-id 42]
+
+Every process gets --params-file config/cell.yaml, localhost-only discovery and the Fast DDS
+profile of config/dds/. launch/grasp_nodes.launch.py starts the same GRAPH on a full ROS install.
+"""
+from __future__ import annotations
+
+import argparse
+import os
+import shutil
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+from .paths import config_dir
+
+# (executable, namespace) of the full graph, in start order.
+GRAPH = (
+    ("instruction_parser", ""),
+    ("part_grounding", ""),
+    ("grasp_generator", "left_arm"),
+    ("grasp_generator", "right_arm"),
+    ("pair_selector", ""),
+    ("arm_ik", ""),
+    ("grasp_planner", ""),
+)
+
+
+def executable(name: str) -> str:
+    """The node executable next to this interpreter (venv/bin) or on PATH."""
+    here = Path(sys.executable).parent / name
+    if here.exists():
+        return str(here)
+    found = shutil.which(name)
+    if found:
+        return found
+    raise FileNotFoundError(f"executable {name!r} not found next to {sys.executable} or on PATH (run `make setup`)")
+
+
+def graph_env(domain_id: int, base: dict | None = None) -> dict:
+    env = dict(os.environ if base is None else base)
+    env.update({"ROS_DOMAIN_ID": str(domain_id), "ROS_AUTOMATIC_DISCOVERY_RANGE": "LOCALHOST",
+                "FASTRTPS_DEFAULT_PROFILES_FILE": str(config_dir() / "dds" / "fastdds_localhost.xml"),
+                "HF_HUB_OFFLINE": "1", "TRANSFORMERS_OFFLINE": "1", "PYTHONUNBUFFERED": "1"})
+    return env
+
+
+class Graph:
+    """Node processes of one run; ``stop()`` sends SIGINT, waits, then kills what is left."""
+
+    def __init__(self, env: dict, log_dir: Path, params_file: Path | None = None):
+        self.env, self.log_dir = env, Path(log_dir)
+        self.params_file = params_file or config_dir() / "cell.yaml"
+        self.procs: dict[str, subprocess.Popen] = {}
+        self.log_dir.mkdir(parents=True, exist_ok=True)
+
+    def start(self, name: str, namespace: str = "", *ros_args: str) -> subprocess.Popen:
+        key = f"{namespace}/{name}" if namespace else name
+        argv = [executable(name), "--ros-args", "--params-file", str(self.params_file)]
+        if namespace:
+            argv += ["-r", f"__ns:=/{namespace}"]
+        argv += list(ros_args)
+        fh = open(self.log_dir / f"{key.replace('/', '_')}.log", "wb")
+        self.procs[key] = subprocess.Popen(argv, env=self.env, stdout=fh, stderr=subprocess.STDOUT,
+                                           start_new_session=True)
+        return self.procs[key]
+
+    def start_graph(self, nodes=GRAPH) -> None:
+        for name, ns in nodes:
+            self.start(name, ns)
+
+    def dead(self) -> dict:
+        return {k: p.returncode for k, p in self.procs.items() if p.poll() is not None}
+
+    def stop(self, timeout: float = 15.0) -> dict:
+        for p in self.procs.values():
+            if p.poll() is None:
+                p.send_signal(signal.SIGINT)
+        codes = {}
+        for k, p in self.procs.items():
+            try:
+                codes[k] = p.wait(timeout)
+            except subprocess.TimeoutExpired:
+                os.killpg(p.pid, signal.SIGKILL)
+                codes[k] = p.wait(5)
+        return codes
+
+
+def main(argv=None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--nodes", default="", help="comma-separated executables (default: the whole graph)")
+    ap.add_argument("--domain-id", type=int, default=int(os.environ.get("ROS_DOMAIN_ID", "0")))
+    ap.add_argument("--log-dir", type=Path, default=Path("log/bringup"))
+    args = ap.parse_args(argv)
+    wanted = set(filter(None, args.nodes.split(",")))
+    nodes = [n for n in GRAPH if not wanted or n[0] in wanted]
+    g = Graph(graph_env(args.domain_id), args.log_dir)
+    g.start_graph(nodes)
+    print(f"started {', '.join(g.procs)} on domain {args.domain_id}; logs in {args.log_dir}; Ctrl-C stops")
+    try:
+        while not g.dead():
+            time.sleep(0.5)
+        print(f"a node exited: {g.dead()}", file=sys.stderr)
+    except KeyboardInterrupt:
+        pass
+    codes = g.stop()
+    return 0 if all(c == 0 for c in codes.values()) else 1
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
