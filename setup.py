@@ -1,5 +1,5 @@
 """ament_python package grasp_nodes (installs executables to lib/grasp_nodes for `ros2 run`)."""
-from glob import glob
+import os
 
 from setuptools import find_packages, setup
 
@@ -15,6 +15,20 @@ NODES = [
     "part_grounding",
 ]
 
+
+
+def tree_data_files(dirs):
+    """(share/grasp_nodes/<dir>/..., [files]) for every file under the given top-level folders:
+    the install layout carries config, launch files, the cell description, bags and weights."""
+    out = []
+    for top in dirs:
+        for root, _, files in os.walk(top):
+            files = [os.path.join(root, f) for f in sorted(files) if not f.endswith((".tmp", ".pyc", "_state.pt"))]
+            if files and "__pycache__" not in root:
+                out.append((os.path.join("share", PACKAGE, root), files))
+    return out
+
+
 setup(
     name=PACKAGE,
     version="0.1.0",
@@ -22,10 +36,7 @@ setup(
     data_files=[
         ("share/ament_index/resource_index/packages", [f"resource/{PACKAGE}"]),
         (f"share/{PACKAGE}", ["package.xml"]),
-        (f"share/{PACKAGE}/config", glob("config/*.yaml")),
-        (f"share/{PACKAGE}/config/grippers", glob("config/grippers/*.yaml")),
-        (f"share/{PACKAGE}/launch", glob("launch/*.py")),
-    ],
+    ] + tree_data_files(["config", "launch", "urdf", "bags", "weights"]),
     install_requires=["setuptools"],
     zip_safe=True,
     maintainer="grasp_nodes maintainers",

@@ -36,3 +36,35 @@
       ground_truth: scene/ground_truth
       instruction: instruction
     device: cpu
+
+# ---- per-node parameters (defaults shown; each node validates them at start) ----
+instruction_parser:
+  ros__parameters:
+    backend: embedded            # embedded | vlm
+    vlm:
+      endpoint: http://127.0.0.1:8000/v1
+      model: gpt-4o
+      api_key_env: OPENAI_API_KEY
+      timeout_s: 10.0
+      retries: 1
+/**/grasp_generator:             # one per arm: left_arm/grasp_generator, right_arm/grasp_generator
+  ros__parameters:
+    checkpoint: weights/diffusion/generator.pt
+    max_samples: 1024
+    num_threads: 1
+pair_selector:
+  ros__parameters:
+    collision_margin_m: 0.01
+    friction: 0.8
+arm_ik:
+  ros__parameters:
+    ik:
+      num_seeds: 8
+      max_iters: 150
+      check_collisions: true
+grasp_planner:
+  ros__parameters:
+    num_samples: 128
+    num_returned: 32
+    max_ik_attempts: 8
+    pregrasp_offset_m: 0.10

@@ -1,0 +1,122 @@
+"""grasp_generator: service generate_grasps (grasp_msgs/srv/GenerateGrasps), one instance per arm.
+
+Start it in a namespace per arm (left_arm/, right_arm/). Part-guided SE(3) diffusion on the
+object cloud and the region cloud (an empty region cloud = unconstrained sampling), energy
+threshold filtering, candidates ranked by global energy and re-ranked by the on-generator
+discriminator.
+"""
+from __future__ import annotations
+
+import threading
+from dataclasses import dataclass
+
+import numpy as np
+import torch
+from grasp_msgs.msg import Grasp
+from grasp_msgs.srv import GenerateGrasps
+from rclpy.callback_groups import MutuallyExclusiveCallbackGroup
+from rclpy.node import Node
+
+from .. import conversions as cv
+from ..diffusion.model import load_generator
+from ..diffusion.sampler import CloudError, generate
+from ..paths import project_root
+from ..status import GraspNodesError, Status
+from .common import ConfigError, declare, guarded, run
+
+MAX_REQUEST_POINTS = 2_000_000
+
+
+@dataclass(frozen=True)
+class GeneratorConfig:
+    checkpoint: str
+    device: str
+    arm: str
+    max_samples: int
+    num_threads: int
+
+    def validate(self) -> "GeneratorConfig":
+        if self.device not in ("cpu", "cuda") and not self.device.startswith("cuda:"):
+            raise ConfigError(f"device must be 'cpu' or 'cuda[:N]', got {self.device!r}")
+        if self.device.startswith("cuda") and not torch.cuda.is_available():
+            raise ConfigError(f"device {self.device!r} requested but CUDA is not available")
+        if self.arm not in ("left", "right", ""):
+            raise ConfigError(f"arm must be 'left', 'right' or '' (from the namespace), got {self.arm!r}")
+        if self.max_samples < 1 or self.num_threads < 0:
+            raise ConfigError("max_samples must be >= 1 and num_threads >= 0")
+        return self
+
+
+class GraspGenerator(Node):
+    def __init__(self, **kwargs):
+        super().__init__("grasp_generator", **kwargs)
+        self.cfg = GeneratorConfig(
+            checkpoint=declare(self, "checkpoint", "weights/diffusion/generator.pt",
+                               "energy model checkpoint (relative paths: from the package root)", read_only=True),
+            device=declare(self, "device", "cpu", "torch device: cpu | cuda[:N]", read_only=True),
+            arm=declare(self, "arm", "", "left | right ('' = from the namespace)", read_only=True),
+            max_samples=declare(self, "max_samples", 1024, "largest num_samples accepted", int_range=(1, 65536)),
+            num_threads=declare(self, "num_threads", 0, "torch CPU threads (0 = torch default)",
+                                int_range=(0, 256)),
+        ).validate()
+        arm = self.cfg.arm or ("right" if "right" in self.get_namespace() else "left")
+        self.arm_id = Grasp.LEFT if arm == "left" else Grasp.RIGHT
+        if self.cfg.num_threads:
+            torch.set_num_threads(self.cfg.num_threads)
+        path = project_root() / self.cfg.checkpoint if not self.cfg.checkpoint.startswith("/") else self.cfg.checkpoint
+        try:
+            self.model = load_generator(path, self.cfg.device)
+        except (FileNotFoundError, ValueError) as e:
+            raise ConfigError(str(e)) from None
+        self._lock = threading.Lock()
+        self.create_service(GenerateGrasps, "generate_grasps", guarded(self, GenerateGrasps.Response, self._generate),
+                            callback_group=MutuallyExclusiveCallbackGroup())
+        self.get_logger().info(f"grasp_generator ready: {arm} arm, {path}, device {self.cfg.device}, "
+                               f"discriminators {sorted(getattr(self.model, 'discriminators', {}))}")
+
+    def _generate(self, request, response) -> None:
+        if request.num_samples < 1 or request.num_samples > self.cfg.max_samples:
+            raise GraspNodesError(Status.INVALID_REQUEST,
+                                  f"num_samples must be in 1..{self.cfg.max_samples}, got {request.num_samples}")
+        if request.arm not in (Grasp.LEFT, Grasp.RIGHT):
+            raise GraspNodesError(Status.INVALID_REQUEST, f"arm must be Grasp.LEFT or Grasp.RIGHT, got {request.arm}")
+        frame = request.object_cloud.header.frame_id
+        obj = cv.cloud_to_numpy(request.object_cloud, drop_invalid=False, max_points=MAX_REQUEST_POINTS)
+        part = None
+        if request.region_cloud.width * request.region_cloud.height > 0:
+            cv.check_frame(request.region_cloud.header.frame_id, frame, "region cloud")
+            part = cv.cloud_to_numpy(request.region_cloud, drop_invalid=False, max_points=MAX_REQUEST_POINTS)
+        seed = int(request.seed) if request.seed else int(np.random.SeedSequence().entropy % (2**31))
+        try:
+            with self._lock:
+                cands = generate(self.model, obj, part, num_samples=int(request.num_samples), seed=seed,
+                                 device=self.cfg.device)
+        except CloudError as e:
+            raise GraspNodesError(Status[e.status_name], str(e)) from None
+        if len(cands) == 0:
+            raise GraspNodesError(Status.NO_GRASP, f"no grasp survived the energy filters "
+                                                   f"({cands.n_sampled} sampled)")
+        order = np.arange(len(cands))
+        score = np.asarray(cands.disc_score, float)
+        if np.all(np.isfinite(score)):
+            order = np.argsort(-score, kind="stable")        # energy order kept among equal scores
+        else:
+            score = np.full(len(cands), np.nan)
+        if request.num_returned:
+            order = order[: request.num_returned]
+        stamp = cv.stamp_to_ns(request.object_cloud.header.stamp)
+        response.grasps = cv.arrays_to_grasps(cands.poses[order], cands.widths[order], cands.global_energy[order],
+                                              cands.part_energy[order], np.nan_to_num(score[order], nan=0.0),
+                                              int(request.arm), frame, stamp)
+        response.sampling_time_s = float(cands.sample_s)
+        response.status = int(Status.SUCCESS)
+        response.message = (f"{len(response.grasps)} of {cands.n_sampled} sampled grasps "
+                            f"({'part-guided' if part is not None else 'unconstrained'}) in {cands.sample_s:.2f} s")
+
+
+def main(args=None):
+    raise SystemExit(run(GraspGenerator, multithreaded=True, args=args))
+
+
+if __name__ == "__main__":
+    main()
