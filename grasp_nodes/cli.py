@@ -44,6 +44,13 @@ def _cmd_scenes(args) -> int:
     return 0
 
 
+def _cmd_bag_repair(args) -> int:
+    from .bags import repair_bag
+    n = repair_bag(args.path)
+    print(f"{args.path}: {n} messages in a complete bag")
+    return 0
+
+
 def _cmd_bench(args) -> int:
     from .bench import BENCHMARKS, run_benchmark
     names = BENCHMARKS if args.name == "all" else [args.name]
@@ -78,6 +85,10 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--min-objects", type=int, default=2)
     p.add_argument("--max-objects", type=int, default=4)
     p.set_defaults(func=_cmd_scenes)
+
+    p = sub.add_parser("bag-repair", help="make a truncated bag (a killed recorder) complete again, in place")
+    p.add_argument("path")
+    p.set_defaults(func=_cmd_bag_repair)
 
     p = sub.add_parser("bench", help="run a benchmark; writes benchmarks/results/NAME.json")
     p.add_argument("name", choices=list(BENCHMARKS) + ["all"])

@@ -8,6 +8,7 @@ the caller's business (see :mod:`grasp_nodes.bags.scenebag`).
 from __future__ import annotations
 
 import json
+import shutil
 import struct
 import os
 import re
@@ -157,12 +158,13 @@ class BagWriter:
     loses at most the open chunk; metadata.yaml is rewritten on :meth:`close`.
     """
 
-    def __init__(self, path: str | os.PathLike, chunk_size: int = 1 << 20, compression: str = "zstd"):
+    def __init__(self, path: str | os.PathLike, chunk_size: int = 1 << 20, compression: str = "zstd",
+                 stem: str | None = None):
         self.path = Path(path)
         if self.path.exists():
             raise BagError(f"bag folder {self.path} already exists")
         self.path.mkdir(parents=True)
-        self.file = self.path / f"{self.path.name}_0.mcap"
+        self.file = self.path / f"{stem or self.path.name}_0.mcap"
         self._fh = open(self.file, "wb")
         comp = {"zstd": CompressionType.ZSTD, "lz4": CompressionType.LZ4, "none": CompressionType.NONE}[compression]
         self._w = Writer(self._fh, chunk_size=chunk_size, compression=comp)
@@ -366,3 +368,29 @@ class BagReader:
     @property
     def message_count(self) -> int:
         return sum(t.count for t in self.topics.values())
+
+
+def repair_bag(path: str | os.PathLike) -> int:
+    """Rewrite a bag whose MCAP lost its tail (a killed recorder) into a complete one, in place.
+
+    Every message that can still be read (up to the last complete chunk) is kept, with its
+    topic, type and log time; returns their number. A complete bag is left as it is.
+    """
+    p = Path(path)
+    reader = BagReader(p)
+    if all(reader._complete.get(f, False) for f in reader.files):
+        return reader.message_count
+    tmp = p.with_name(p.name + ".repairing")
+    if tmp.exists():
+        raise BagError(f"{tmp} exists (an interrupted repair?); remove it first")
+    n = 0
+    with BagWriter(tmp, stem=p.name) as writer:
+        for m in reader.messages():
+            writer.add_topic(m.topic, m.type)
+            writer.write(m.topic, m.data, m.log_time_ns)
+            n += 1
+    backup = p.with_name(p.name + ".truncated")
+    p.replace(backup)
+    tmp.replace(p)
+    shutil.rmtree(backup)
+    return n

@@ -5,6 +5,7 @@ import numpy as np
 from rosharness import Proc, processes, ros_env, wait_for
 
 from grasp_nodes.bags import BagReader
+from grasp_nodes.bags.rosbag2 import repair_bag
 from grasp_nodes.bags.scenebag import SceneBagWriter, read_typed
 from grasp_nodes.conversions import Intrinsics
 
@@ -90,3 +91,36 @@ def test_player_rejects_unreadable_bag(install_layout, domain_id, tmp_path):
                    "-p", f"bag_path:={bad}"], env, tmp_path / "p2.log")
         procs.append(p2)
         assert p2.wait(30) != 0
+
+
+def test_recorder_killed_mid_recording_leaves_a_readable_bag(install_layout, domain_id, tmp_path):
+    """SIGKILL (no chance to finalise): rosbags and our reader still read up to the last flushed chunk."""
+    import signal
+    from rosbags.rosbag2 import Reader
+
+    src, dst = tmp_path / "src", tmp_path / "rec"
+    make_bag(src, n=30, size=(48, 64))
+    env = ros_env(domain_id, install_layout.env())
+    with processes() as procs:
+        rec = Proc([str(install_layout.exe("scene_recorder")), "--ros-args", "-p",
+                    "topics:=['/camera/color/image_raw']", "-p", f"output_path:={dst}",
+                    "-p", "flush_period_s:=0.2"], env, tmp_path / "rec.log")
+        procs.append(rec)
+        rec.wait_output("recording", timeout=30)
+        play = Proc([str(install_layout.exe("bag_player")), "--ros-args", "-p", f"bag_path:={src}",
+                     "-p", "topics:=['/camera/color/image_raw']", "-p", "wait_for_subscribers:=1"],
+                    env, tmp_path / "play.log")
+        procs.append(play)
+        assert play.wait(60) == 0
+        wait_for(lambda: "subscribed" in rec.output(), 5)
+        import time as _t
+        _t.sleep(0.6)   # at least two flush periods after the last message
+        assert rec.stop(signal.SIGKILL) == -signal.SIGKILL
+    msgs = list(BagReader(dst).messages())
+    assert len(msgs) >= 25, len(msgs)
+    # the MCAP has no footer: our reader reads it linearly; `repair_bag` makes it complete again,
+    # and then an independent reader (rosbags) reads every message
+    assert repair_bag(dst) == len(msgs)
+    with Reader(dst) as r:
+        data = [raw for _, _, raw in r.messages()]
+    assert data == [m.data for m in msgs]

@@ -161,3 +161,23 @@ def test_writer_refuses_existing_folder_and_unknown_topic(tmp_path):
     with BagWriter(tmp_path / "y") as w:
         with pytest.raises(BagError, match="not added"):
             w.write("/nope", b"", 0)
+
+
+def test_repair_truncated_bag(tmp_path):
+    path = tmp_path / "t"
+    with BagWriter(path, chunk_size=1) as w:
+        w.add_topic("/chatter", "std_msgs/msg/String")
+        for i in range(40):
+            w.write("/chatter", serialize_message(String(data=f"m{i}")), 1000 + i)
+    f = next(path.glob("*.mcap"))
+    f.write_bytes(f.read_bytes()[: f.stat().st_size // 3])
+    with pytest.raises(Exception):
+        with Reader(path) as r:
+            list(r.messages())
+    from grasp_nodes.bags import repair_bag
+    n = repair_bag(path)
+    assert 10 < n < 40
+    with Reader(path) as r:
+        got = [deserialize_message(raw, String).data for _, _, raw in r.messages()]
+    assert got == [f"m{i}" for i in range(n)]
+    assert repair_bag(path) == n      # a complete bag is left alone
