@@ -1,0 +1,222 @@
+"""Grounding core: segmentation, regions, selection, the network's plumbing and ground()."""
+from __future__ import annotations
+
+import numpy as np
+import pytest
+import torch
+
+from grasp_nodes.cellconfig import load_cell_config
+from grasp_nodes.grounding import (Grounder, Instance, ObjectMatcher, RegionRequest, colour_name,
+                                   principal_split, region_indices, remove_outliers, segment_frame,
+                                   select_target, split_instances)
+from grasp_nodes.grounding.model import (GroundingNet, NetConfig, load_checkpoint, part_mask_table,
+                                         part_space, point_features, save_checkpoint)
+from grasp_nodes.grounding.segment import voxel_components
+from grasp_nodes.parsing import EmbeddedParser
+from grasp_nodes.scenes import COLOUR_RGB, compose_scene, render_frame
+from grasp_nodes.status import GraspNodesError, Status
+from grasp_nodes.vocabulary import load_vocabulary
+
+torch.set_num_threads(1)
+CELL = load_cell_config()
+VOCAB = load_vocabulary()
+NAMES = list(VOCAB.category_names)
+
+
+@pytest.fixture(scope="module")
+def frame_scene():
+    sc = compose_scene(4242, target="mug", n_objects=(3, 3), cell=CELL)
+    return sc, render_frame(sc, CELL.camera, rng=np.random.default_rng(1))
+
+
+@pytest.fixture(scope="module")
+def grounder():
+    # exact lexicon words only (no MiniLM load): the open-vocabulary path is tested below
+    return Grounder(matcher=ObjectMatcher(EmbeddedParser(use_embeddings=False)),
+                    table_height_hint=CELL.table.height_m)
+
+
+# --------------------------------------------------------------------------- segmentation
+@pytest.mark.parametrize("hint", [None, -0.15, -0.21])
+def test_table_plane_estimated_not_assumed(frame_scene, hint):
+    sc, f = frame_scene
+    seg = segment_frame(f.depth, f.color, CELL.camera, f.T_base_camera, table_height_hint=hint)
+    assert abs(seg.table_height - sc.table_height) < 0.004
+    assert seg.plane[2] > 0.99
+
+
+def test_clusters_match_instances(frame_scene):
+    sc, f = frame_scene
+    seg = segment_frame(f.depth, f.color, CELL.camera, f.T_base_camera)
+    inst = f.instance.ravel()
+    valid = f.depth.ravel() > 0
+    for i in range(len(sc.objects)):
+        gt = np.flatnonzero((inst == i + 1) & valid)
+        if len(gt) < 500:
+            continue
+        best = max(len(np.intersect1d(c.pixels, gt)) / len(np.union1d(c.pixels, gt)) for c in seg.clusters)
+        assert best > 0.8, (sc.objects[i].category, best)
+    for c in seg.clusters:              # masks line up with the points
+        m = c.mask(*f.depth.shape)
+        assert m.sum() == len(c.pixels) == len(c.points)
+
+
+def test_all_invalid_depth_is_no_data(frame_scene):
+    _, f = frame_scene
+    with pytest.raises(GraspNodesError) as e:
+        segment_frame(np.zeros_like(f.depth), f.color, CELL.camera)
+    assert e.value.status == Status.NO_DATA
+
+
+def test_voxel_components_separates_blobs():
+    rng = np.random.default_rng(0)
+    a = rng.uniform(0, 0.05, (300, 3))
+    b = rng.uniform(0, 0.05, (300, 3)) + [0.2, 0, 0]
+    lab = voxel_components(np.concatenate([a, b]), 0.006)
+    assert len(set(lab[:300])) == 1 and len(set(lab[300:])) == 1 and lab[0] != lab[-1]
+
+
+# --------------------------------------------------------------------------- regions
+def test_principal_split_disjoint_halves_toward_plus_y():
+    rng = np.random.default_rng(1)
+    p = rng.normal(size=(501, 3)) * [0.02, 0.2, 0.01]
+    h = principal_split(p)
+    assert abs(int(h.sum()) - int((~h).sum())) <= 1
+    assert p[h, 1].mean() > p[~h, 1].mean()          # half_a is the +y (left arm) half
+
+
+def test_split_instances_orders_by_y():
+    rng = np.random.default_rng(2)
+    a = rng.normal(size=(200, 3)) * 0.01 + [0.7, -0.15, 0.0]
+    b = rng.normal(size=(150, 3)) * 0.01 + [0.7, 0.15, 0.0]
+    g = split_instances(np.concatenate([a, b]))
+    assert len(g) == 2 and np.all(g[0] >= 200) and np.all(g[1] < 200)
+
+
+def test_region_indices_statuses():
+    space = part_space(VOCAB)
+    mug = VOCAB.categories["mug"]
+    pts = np.random.default_rng(3).normal(size=(100, 3)) * 0.02
+    lab = np.full(100, space.index("body"))
+    lab[:40] = space.index("handle")
+    assert len(region_indices(pts, lab, space, mug, RegionRequest("handle"))) == 40
+    assert len(region_indices(pts, lab, space, mug, RegionRequest(""))) == 100
+    for req in (RegionRequest("spout"), RegionRequest("handle", part_instance=1)):
+        with pytest.raises(GraspNodesError) as e:
+            region_indices(pts, lab, space, mug, req)
+        assert e.value.status == Status.NO_PART
+    lab[:] = space.index("body")                      # handle not visible
+    with pytest.raises(GraspNodesError) as e:
+        region_indices(pts, lab, space, mug, RegionRequest("handle"))
+    assert e.value.status == Status.NO_PART and "not visible" in e.value.message
+    a = region_indices(pts, lab, space, mug, RegionRequest("", "half_a"))
+    b = region_indices(pts, lab, space, mug, RegionRequest("", "half_b"))
+    assert len(np.intersect1d(a, b)) == 0 and len(a) + len(b) == 100
+
+
+def test_remove_outliers_drops_far_point():
+    p = np.random.default_rng(4).normal(size=(200, 3)) * 0.01
+    p[7] = [1.0, 1.0, 1.0]
+    keep = remove_outliers(p)
+    assert not keep[7] and keep.sum() >= 190
+
+
+# --------------------------------------------------------------------------- selection
+def _inst(cat, xyz, colour, p=0.9):
+    pr = np.full(len(NAMES), (1 - p) / (len(NAMES) - 1))
+    pr[NAMES.index(cat)] = p
+    return Instance(np.asarray(xyz, float), np.asarray(COLOUR_RGB[colour]) * 255 * 0.75, pr, 1000)
+
+
+def test_select_target_attributes_and_statuses():
+    insts = [_inst("mug", (0.7, 0.2, -0.1), "red"), _inst("mug", (0.6, -0.2, -0.1), "blue"),
+             _inst("bowl", (0.8, 0.0, -0.1), "green")]
+    assert select_target(insts, "bowl") == 2
+    assert select_target(insts, "mug", colour="blue") == 1
+    assert select_target(insts, "mug", position="left") == 0        # +y is the robot's left
+    assert select_target(insts, "mug", position="right") == 1
+    assert select_target(insts, "mug", position="front") == 1       # smaller x, nearer the robot
+    with pytest.raises(GraspNodesError) as e:
+        select_target(insts, "mug")
+    assert e.value.status == Status.AMBIGUOUS and "red mug" in e.value.message and "blue mug" in e.value.message
+    with pytest.raises(GraspNodesError) as e:
+        select_target(insts, "pot")
+    assert e.value.status == Status.UNKNOWN_OBJECT and "green bowl" in e.value.message
+    with pytest.raises(GraspNodesError) as e:
+        select_target(insts, "mug", colour="yellow")
+    assert e.value.status == Status.UNKNOWN_OBJECT
+
+
+@pytest.mark.parametrize("colour", ["red", "green", "blue", "yellow", "white", "black", "orange",
+                                    "purple", "pink", "brown"])
+def test_colour_name_of_albedo(colour):
+    assert colour_name(np.asarray(COLOUR_RGB[colour]) * 255 * 0.75)[0] == colour
+
+
+def test_object_matcher_open_vocabulary():
+    m = ObjectMatcher()                                 # MiniLM through the parser
+    assert m.resolve("teacup")[0] == "mug"
+    assert m.resolve("laptop computer")[0] == "laptop"
+    with pytest.raises(GraspNodesError) as e:
+        m.resolve("giraffe")
+    assert e.value.status == Status.UNKNOWN_OBJECT
+
+
+# --------------------------------------------------------------------------- network plumbing
+def test_net_shapes_and_masks(tmp_path):
+    net = GroundingNet(NetConfig(n_categories=len(NAMES), n_parts=len(part_space(VOCAB)))).eval()
+    f, g = point_features(np.random.rand(256, 3), np.random.randint(0, 255, (256, 3)), 0.0)
+    assert f.shape == (256, 8) and g.shape == (5,)
+    cl, pl = net(torch.from_numpy(f)[None], torch.from_numpy(g)[None])
+    assert cl.shape == (1, len(NAMES)) and pl.shape == (1, 256, len(part_space(VOCAB)))
+    m = part_mask_table(VOCAB)
+    assert m[NAMES.index("mug")].sum() == 3 and m[:, -1].all()
+    save_checkpoint(tmp_path / "m.pt", net, VOCAB)
+    net2, _ = load_checkpoint(tmp_path / "m.pt", VOCAB)
+    assert all(torch.equal(a, b) for a, b in zip(net.state_dict().values(), net2.state_dict().values()))
+    with pytest.raises(FileNotFoundError, match="train_grounding"):
+        load_checkpoint(tmp_path / "missing.pt", VOCAB)
+
+
+def test_point_features_translation_invariant():
+    p = np.random.default_rng(5).random((100, 3))
+    c = np.full((100, 3), 128)
+    f1, g1 = point_features(p, c, 0.0)
+    f2, g2 = point_features(p + [0.3, -0.2, 0.0], c, 0.0)
+    assert np.allclose(f1, f2, atol=1e-5) and np.allclose(g1, g2, atol=1e-5)
+
+
+# --------------------------------------------------------------------------- ground()
+def test_ground_mug_handle(grounder, frame_scene):
+    sc, f = frame_scene
+    r = grounder.ground(f.color, f.depth, CELL.camera, f.T_base_camera, "mug",
+                        regions=[RegionRequest("handle")])
+    assert r.status == Status.SUCCESS, r.message
+    assert r.category == "mug" and len(r.region_points) == 1 and len(r.region_points[0]) > 20
+    gt_obj = f.instance == 1
+    assert (gt_obj & r.object_mask).sum() / r.object_mask.sum() > 0.9
+    hm = r.region_masks[0]
+    on_handle = (gt_obj & (f.part == sc.objects[0].part_label("handle")) & hm).sum() / hm.sum()
+    assert on_handle > 0.6
+    assert r.object_points.dtype == np.float32 and r.object_points.shape[1] == 3
+
+
+def test_ground_bad_inputs(grounder, frame_scene):
+    _, f = frame_scene
+    cam = CELL.camera
+    cases = [
+        ((f.color[:240], f.depth, "mug"), Status.INVALID_REQUEST),
+        ((f.color, np.zeros_like(f.depth), "mug"), Status.NO_DATA),
+        ((f.color, np.full_like(f.depth, np.nan), "mug"), Status.NO_DATA),
+        ((f.color, f.depth, "zebra"), Status.UNKNOWN_OBJECT),
+    ]
+    for (c, d, o), st in cases:
+        r = grounder.ground(c, d, cam, f.T_base_camera, o)
+        assert r.status == st, (o, r.message)
+        assert r.message
+    r = grounder.ground(f.color, f.depth, cam, f.T_base_camera, "mug", regions=[RegionRequest("spout")])
+    assert r.status == Status.NO_PART and "handle" in r.message
+    present = {o.category for o in compose_scene(4242, target="mug", n_objects=(3, 3), cell=CELL).objects}
+    absent = next(c for c in ("laptop", "pot", "keyboard", "basin", "tray") if c not in present)
+    r = grounder.ground(f.color, f.depth, cam, f.T_base_camera, absent)
+    assert r.status == Status.UNKNOWN_OBJECT and "present" in r.message
