@@ -1,6 +1,9 @@
 """`grasp-nodes`: the offline mirror of the graph's services, plus data tools and benchmarks.
 
     grasp-nodes parse "pick up the mug by its handle" --json
+    grasp-nodes ground --bag bags/mug_handle --object mug --part handle --png masks.png
+    grasp-nodes generate --bag bags/mug_handle --object mug --part handle --png grasps.png
+    grasp-nodes plan --bag bags/pot_handles "lift the pot with both hands by its handles"
     grasp-nodes scenes --out bags/mug_handle --target mug --instruction "..." --seed 3
     grasp-nodes bench render [--quick]
     grasp-nodes dataset --help
@@ -44,6 +47,77 @@ def _cmd_scenes(args) -> int:
     return 0
 
 
+def _cmd_ground(args) -> int:
+    from .grounding.ground import cli_ground
+    res = cli_ground(args.bag, args.object, args.part, png=args.png, colour=args.colour,
+                     position=args.position, split=args.split)
+    out = {"status": res.status.name, "message": res.message, "category": res.category,
+           "confidence": round(float(res.confidence), 3), "object_points": int(len(res.object_points)),
+           "region_points": [int(len(r)) for r in res.region_points]}
+    if len(res.object_points):
+        out["object_centroid_m"] = [round(float(v), 4) for v in res.object_points.mean(0)]
+    print(json.dumps(out))
+    return 0 if res.status == 0 else 1
+
+
+def _cmd_generate(args) -> int:
+    import numpy as np
+
+    from .diffusion.model import load_generator
+    from .diffusion.sampler import generate
+    from .grounding.ground import cli_ground
+    from .paths import project_root
+    res = cli_ground(args.bag, args.object, args.part)
+    if res.status != 0:
+        print(json.dumps({"status": res.status.name, "message": f"grounding: {res.message}"}))
+        return 1
+    part = res.region_points[0] if args.part else None
+    model = load_generator(project_root() / args.checkpoint, args.device)
+    cands = generate(model, res.object_points, part, num_samples=args.num_samples, seed=args.seed,
+                     device=args.device, mode="unconstrained" if args.unconstrained else None)
+    top = cands.top(args.top)
+    print(json.dumps({"status": "SUCCESS" if len(cands) else "NO_GRASP", "sampled": cands.n_sampled,
+                      "survivors": len(cands), "sampling_s": round(cands.sample_s, 3), "grasps": [
+                          {"position_m": np.round(T[:3, 3], 4).tolist(), "approach": np.round(T[:3, 2], 3).tolist(),
+                           "width_m": round(float(w), 4), "global_energy": round(float(ge), 3),
+                           "part_energy": round(float(pe), 3)}
+                          for T, w, ge, pe in zip(top.poses, top.widths, top.global_energy, top.part_energy)]}))
+    if args.png:
+        _draw_grasps_on_cloud(args.png, res.object_points, part, top.poses, top.widths)
+    return 0 if len(cands) else 1
+
+
+def _draw_grasps_on_cloud(path, cloud, part, poses, widths) -> None:
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    import numpy as np
+    fig = plt.figure(figsize=(7, 6))
+    ax = fig.add_subplot(projection="3d")
+    ax.scatter(*cloud.T, s=1, c="0.6")
+    if part is not None and len(part):
+        ax.scatter(*part.T, s=2, c="red")
+    for T, w in zip(poses, widths):
+        c, x, z = T[:3, 3], T[:3, 0], T[:3, 2]
+        tips = [c + x * w / 2, c - x * w / 2]
+        for tip in tips:
+            ax.plot(*np.stack([tip - 0.04 * z, tip + 0.02 * z]).T, c="green", lw=1)
+        ax.plot(*np.stack([tips[0] - 0.04 * z, tips[1] - 0.04 * z]).T, c="green", lw=1)
+        ax.plot(*np.stack([c - 0.04 * z, c - 0.08 * z]).T, c="green", lw=1)
+    ax.set_box_aspect(np.ptp(cloud, axis=0) + 0.05)
+    fig.savefig(path, dpi=100)
+    plt.close(fig)
+
+
+def _cmd_plan(args) -> int:
+    from pathlib import Path
+
+    from .demo import run_demo
+    report = run_demo(Path(args.bag), Path(args.out), args.instruction, timeout_s=args.timeout)
+    print(json.dumps(report, indent=2))
+    return 0 if report.get("status") == "SUCCESS" else 1
+
+
 def _cmd_bag_repair(args) -> int:
     from .bags import repair_bag
     n = repair_bag(args.path)
@@ -85,6 +159,36 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--min-objects", type=int, default=2)
     p.add_argument("--max-objects", type=int, default=4)
     p.set_defaults(func=_cmd_scenes)
+
+    p = sub.add_parser("ground", help="ground an object and part on a scene bag's first frame (ground_parts, offline)")
+    p.add_argument("--bag", required=True)
+    p.add_argument("--object", required=True)
+    p.add_argument("--part", default="")
+    p.add_argument("--colour", default="")
+    p.add_argument("--position", default="")
+    p.add_argument("--split", default="", choices=["", "half_a", "half_b"])
+    p.add_argument("--png", default=None, help="write the masks over the image here")
+    p.set_defaults(func=_cmd_ground)
+
+    p = sub.add_parser("generate", help="ground, then sample grasps on the part (generate_grasps, offline)")
+    p.add_argument("--bag", required=True)
+    p.add_argument("--object", required=True)
+    p.add_argument("--part", default="")
+    p.add_argument("--num-samples", type=int, default=128)
+    p.add_argument("--seed", type=int, default=1)
+    p.add_argument("--top", type=int, default=10)
+    p.add_argument("--unconstrained", action="store_true", help="the baseline: no part guidance")
+    p.add_argument("--checkpoint", default="weights/diffusion/generator.pt")
+    p.add_argument("--device", default="cpu")
+    p.add_argument("--png", default=None, help="write the grasps on the cloud here")
+    p.set_defaults(func=_cmd_generate)
+
+    p = sub.add_parser("plan", help="run the whole graph on a bag and call plan_grasp (writes a picture)")
+    p.add_argument("instruction", nargs="?", default=None, help="default: the bag's /instruction")
+    p.add_argument("--bag", required=True)
+    p.add_argument("--out", default="plan_out")
+    p.add_argument("--timeout", type=float, default=90.0)
+    p.set_defaults(func=_cmd_plan)
 
     p = sub.add_parser("bag-repair", help="make a truncated bag (a killed recorder) complete again, in place")
     p.add_argument("path")
