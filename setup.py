@@ -13,8 +13,8 @@ NODES = [
     "pair_selector",
     "grasp_planner",
     "part_grounding",
+    "grasp_generator",
 ]
-
 
 
 def tree_data_files(dirs):

@@ -1,0 +1,297 @@
+"""Annealed Langevin dynamics on SE(3) and Part-Guided Diffusion grasp generation.
+
+``langevin_se3`` only needs a callable energy ``E(H, k) -> (B,)`` (k = noise-level index,
+larger = coarser), so it runs on a toy quadratic energy in the tests. Each step perturbs on
+the right in the Lie algebra::
+
+    H <- H exp(-alpha * grad_xi E + sqrt(2 alpha) * tau * z),  alpha_j = step_scale * sigma_j^2
+
+through the levels K-1 .. 0 (``steps_per_level`` each), then ``refine_steps`` deterministic
+steps at level 0 (tau = 0).
+
+``generate`` runs it with the trained energy model. Part-guided mode encodes the full object
+cloud and the part cloud (in the object cloud's frame) and, per grasp and per step, follows
+the gradient of whichever of the two energies is LARGER (the more violated constraint); then
+keeps the grasps under the global and part energy thresholds, ranked by global energy.
+Unconstrained mode (the baseline) samples on the full cloud only and post-filters with the
+part geometry (both finger contact points of the closing region on the part cloud).
+"""
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass
+
+import numpy as np
+import torch
+
+from .se3 import make_pose, random_rotations, se3_exp
+
+__all__ = ["langevin_se3", "generate", "Candidates", "SamplerConfig", "CloudError",
+           "EmptyCloudError", "NonFiniteCloudError", "PartNotOnObjectError", "prepare_cloud",
+           "grasp_widths", "part_contact_mask"]
+
+
+class CloudError(ValueError):
+    """Bad input cloud; ``status_name`` names the grasp_nodes.status.Status it maps to."""
+    status_name = "INVALID_REQUEST"
+
+
+class EmptyCloudError(CloudError):
+    status_name = "NO_DATA"
+
+
+class NonFiniteCloudError(CloudError):
+    status_name = "INVALID_REQUEST"
+
+
+class PartNotOnObjectError(CloudError):
+    status_name = "NO_PART"
+
+
+MIN_POINTS = 50            # object clouds
+MIN_PART_POINTS = 16       # part clouds: a far handle seen at 640x480 can be a few dozen points
+MAX_POINTS = 1024          # clouds are reduced to this many points (voxel grid + random pick)
+
+
+def prepare_cloud(cloud, name: str, rng: np.random.Generator, n: int = MAX_POINTS,
+                  voxel: float = 0.004, min_points: int = MIN_POINTS) -> np.ndarray:
+    """Validate an (N,3) metre cloud and reduce it to at most ``n`` points (float32).
+
+    Large clouds are first randomly thinned to 50k points (bounds the time of a
+    million-point cloud to ~tens of ms), then voxel-downsampled, then randomly subsampled."""
+    a = np.asarray(cloud)
+    if a.ndim != 2 or a.shape[-1] != 3:
+        raise CloudError(f"{name} must be (N,3), got shape {a.shape}")
+    if not np.issubdtype(a.dtype, np.number):
+        raise CloudError(f"{name} must be numeric, got {a.dtype}")
+    a = a.astype(np.float32, copy=False)
+    if not np.isfinite(a).all():
+        raise NonFiniteCloudError(f"{name} contains NaN or inf")
+    if len(a) < min_points:
+        raise EmptyCloudError(f"{name} has {len(a)} points, need at least {min_points}")
+    if np.abs(a).max() > 100:
+        raise CloudError(f"{name} has coordinates beyond 100 m: not metres?")
+    if len(a) > 50000:
+        a = a[rng.choice(len(a), 50000, replace=False)]
+    if len(a) > n:
+        key = np.floor(a / voxel).astype(np.int64)
+        _, first = np.unique(key, axis=0, return_index=True)
+        if len(first) >= n:
+            a = a[first]
+        a = a[rng.choice(len(a), n, replace=False)]
+    return a
+
+
+@dataclass(frozen=True)
+class SamplerConfig:
+    steps_per_level: int = 3          # x 20 levels = 60 annealed steps
+    refine_steps: int = 10
+    step_scale: float = 0.5
+    noise_scale: float = 0.3          # Langevin temperature (< 1 sharpens; 0.3 beat 0.6 in the bench)
+    autocast: bool = False            # bf16 autocast of the energy net (4x SLOWER on this
+                                      # CPU without AVX512-BF16; see docs/diffusion.md)
+    init_on_part: bool = True         # part-guided: start chains around part points
+    part_geometric_filter: bool = True   # part-guided too: both finger contact points of the
+                                         # closing region on the part cloud (the baseline's filter)
+    global_threshold: float | None = None   # None: the checkpoint's calibrated value (or inf)
+    part_threshold: float | None = None
+
+    def validate(self) -> "SamplerConfig":
+        if self.steps_per_level < 1 or self.refine_steps < 0:
+            raise ValueError("steps_per_level must be >= 1 and refine_steps >= 0")
+        if not (self.step_scale > 0 and self.noise_scale >= 0):
+            raise ValueError("step_scale must be > 0 and noise_scale >= 0")
+        return self
+
+
+def _autograd_grad(E, H, k):
+    d = torch.zeros(*H.shape[:-2], 6, dtype=H.dtype, device=H.device, requires_grad=True)
+    with torch.enable_grad():
+        e = E(H @ se3_exp(d), k)
+        g = torch.autograd.grad(e.sum(), d)[0]
+    return e.detach(), g
+
+
+def langevin_se3(E, H_init: torch.Tensor, n_levels: int, sigma_fn, steps_per_level: int = 3,
+                 refine_steps: int = 10, step_scale: float = 0.5, noise_scale: float = 1.0,
+                 generator: torch.Generator | None = None, grad_fn=None) -> torch.Tensor:
+    """Annealed Langevin on SE(3). E(H (B,4,4), k) -> (B,); sigma_fn(k) -> (sigma_t, sigma_r)
+    step-size scales of translation and rotation; grad_fn(H, k) -> (E (B,), dE/dxi (B,6))
+    replaces autograd through the exp map when given. Returns the final poses (B,4,4)."""
+    H = H_init.detach().clone()
+    g_of = grad_fn if grad_fn is not None else (lambda H_, k_: _autograd_grad(E, H_, k_))
+    sched = [(k, noise_scale) for k in range(n_levels - 1, -1, -1) for _ in range(steps_per_level)]
+    sched += [(0, 0.0)] * refine_steps
+    for k, tau in sched:
+        st, sr = sigma_fn(k)
+        alpha = torch.tensor([st * st] * 3 + [sr * sr] * 3, dtype=H.dtype, device=H.device) * step_scale
+        _, g = g_of(H, k)
+        delta = -alpha * g
+        if tau > 0:
+            z = torch.randn(H.shape[:-2] + (6,), generator=generator, dtype=H.dtype, device=H.device)
+            delta = delta + torch.sqrt(2 * alpha) * tau * z
+        H = H @ se3_exp(delta.detach())
+    return H
+
+
+@dataclass(frozen=True)
+class Candidates:
+    """Grasps sorted by global energy (best first); typed empty arrays when none survive.
+
+    poses (N,4,4) T_frame_grasp in the frame of the input clouds, metres; widths (N,) pad
+    opening to close on the cloud, m; global_energy / part_energy (N,) at the finest level
+    (part_energy = global_energy in unconstrained mode without a part cloud); disc_score (N,)
+    on-generator discriminator success probability (NaN when the checkpoint has none)."""
+    poses: np.ndarray
+    widths: np.ndarray
+    global_energy: np.ndarray
+    part_energy: np.ndarray
+    disc_score: np.ndarray
+    n_sampled: int = 0
+    sample_s: float = 0.0
+
+    def __len__(self):
+        return len(self.poses)
+
+    def top(self, k: int) -> "Candidates":
+        return Candidates(self.poses[:k], self.widths[:k], self.global_energy[:k],
+                          self.part_energy[:k], self.disc_score[:k], self.n_sampled, self.sample_s)
+
+
+def _region(poses, cloud, gripper, margin=0.004):
+    """(N,P,3) cloud in each grasp frame and (N,P) mask of points between the open pads."""
+    R, t = poses[:, :3, :3], poses[:, :3, 3]
+    loc = np.einsum("nji,npj->npi", R, cloud[None] - t[:, None])
+    inside = ((np.abs(loc[..., 0]) < gripper.max_width / 2)
+              & (np.abs(loc[..., 1]) < gripper.pad_width / 2 + margin)
+              & (np.abs(loc[..., 2]) < gripper.pad_length / 2))
+    return loc, inside
+
+
+def grasp_widths(poses: np.ndarray, cloud: np.ndarray, gripper, clearance: float = 0.005) -> np.ndarray:
+    """(N,) finger opening before closing: wide enough that both pads clear the cloud points
+    between them (symmetric about the grasp centre, plus ``clearance`` per side), clamped to
+    [min_width, max_width]; max_width where no point is between the pads."""
+    if len(poses) == 0:
+        return np.zeros(0)
+    loc, inside = _region(poses, cloud, gripper)
+    x = loc[..., 0]
+    reach = np.where(inside, np.abs(x), -np.inf).max(1)
+    w = np.where(inside.any(1), 2.0 * (reach + clearance), gripper.max_width)
+    return np.clip(w, gripper.min_width, gripper.max_width)
+
+
+def part_contact_mask(poses, cloud, part_cloud, gripper, tol: float = 0.005) -> np.ndarray:
+    """(N,) bool: the cloud points where each finger would touch (outermost +x / -x points
+    between the pads) both lie within ``tol`` of the part cloud."""
+    from scipy.spatial import cKDTree
+    if len(poses) == 0:
+        return np.zeros(0, bool)
+    loc, inside = _region(poses, cloud, gripper)
+    x = loc[..., 0]
+    ok = inside.any(1)
+    i_hi = np.where(inside, x, -np.inf).argmax(1)
+    i_lo = np.where(inside, x, np.inf).argmin(1)
+    tree = cKDTree(part_cloud)
+    d_hi = tree.query(cloud[i_hi])[0]
+    d_lo = tree.query(cloud[i_lo])[0]
+    return ok & (d_hi < tol) & (d_lo < tol)
+
+
+def _init_poses(cloud_n: torch.Tensor, B: int, gen: torch.Generator, sigma_t: float):
+    R = random_rotations(B, gen)
+    idx = torch.randint(0, len(cloud_n), (B,), generator=gen)
+    t = cloud_n[idx] + torch.randn(B, 3, generator=gen) * sigma_t
+    return make_pose(R, t)
+
+
+def generate(model, object_cloud, part_cloud=None, num_samples: int = 128, seed: int = 0,
+             device: str = "cpu", mode: str | None = None, cfg: SamplerConfig = SamplerConfig(),
+             keep_all: bool = False) -> Candidates:
+    """Sample ``num_samples`` grasps for ``object_cloud`` (N,3) metres, any frame with z up
+    (the base frame); ``part_cloud`` (M,3) in the same frame guides them onto the part.
+
+    mode: 'part_guided' (default with a part cloud) or 'unconstrained' (full cloud only, then
+    the part post-filter when a part cloud is given). keep_all: skip every filter (the bench's
+    sample-efficiency figure). Raises CloudError subclasses (ValueError) on bad clouds."""
+    from ..gripper import load_gripper
+    from .model import NORM_SCALE, ROT_SIGMA, TRANS_SIGMA
+    cfg.validate()
+    if num_samples < 1:
+        raise ValueError(f"num_samples must be >= 1, got {num_samples}")
+    mode = mode or ("part_guided" if part_cloud is not None else "unconstrained")
+    if mode not in ("part_guided", "unconstrained"):
+        raise ValueError(f"mode must be 'part_guided' or 'unconstrained', got {mode!r}")
+    if mode == "part_guided" and part_cloud is None:
+        raise ValueError("part_guided mode needs a part cloud")
+    t0 = time.perf_counter()
+    rng = np.random.default_rng(seed)
+    obj = prepare_cloud(object_cloud, "object cloud", rng)
+    part = None
+    if part_cloud is not None:
+        from scipy.spatial import cKDTree
+        part = prepare_cloud(part_cloud, "part cloud", rng, min_points=MIN_PART_POINTS)
+        d = cKDTree(obj).query(part, distance_upper_bound=0.01)[0]
+        if not np.isfinite(d).any():
+            raise PartNotOnObjectError("no point of the part cloud lies within 1 cm of the object cloud")
+    gripper = load_gripper(model.cfg.gripper)
+    gen = torch.Generator().manual_seed(int(seed))
+    dev = torch.device(device)
+    with torch.no_grad():
+        clouds = [obj] + ([part] if part is not None else [])
+        centre = torch.tensor(obj.mean(0), dtype=torch.float32, device=dev)
+        feats = [model.encode(torch.as_tensor(c, device=dev), centre) for c in clouds]
+    from .model import ObjectFeatures
+    guided = mode == "part_guided"
+    F_all = ObjectFeatures(torch.cat([f.planes for f in feats]), torch.cat([f.glob for f in feats]),
+                           torch.cat([f.centre for f in feats]))
+    F_run = F_all if guided else F_all.select(slice(0, 1))
+    O = 2 if guided else 1
+    sig = model.sigmas
+
+    def grad_fn(Hn, k):
+        s = sig[k].expand(O, Hn.shape[0])
+        with torch.enable_grad():
+            E, g = model.energy_and_grad(F_run, Hn.expand(O, *Hn.shape), s, autocast=cfg.autocast)
+        if not guided:
+            return E[0], g[0]
+        pick = E[1] > E[0]                     # follow the more violated energy
+        return torch.where(pick, E[1], E[0]), torch.where(pick[:, None], g[1], g[0])
+
+    start = part if (guided and cfg.init_on_part) else obj
+    obj_n = (torch.as_tensor(start, device=dev) - centre) / NORM_SCALE
+    H0 = _init_poses(obj_n.cpu(), num_samples, gen, TRANS_SIGMA * float(sig[-1]) * 0.25).to(dev)
+    Hn = langevin_se3(None, H0, model.cfg.n_levels,
+                      lambda k: (TRANS_SIGMA * float(sig[k]), ROT_SIGMA * float(sig[k])),
+                      cfg.steps_per_level, cfg.refine_steps, cfg.step_scale, cfg.noise_scale,
+                      gen, grad_fn=grad_fn)
+    # re-orthonormalise (float32 drift) and evaluate both energies at the finest level
+    U, _, Vt = torch.linalg.svd(Hn[:, :3, :3])
+    Hn[:, :3, :3] = U @ Vt
+    with torch.no_grad():
+        s0 = sig[0].expand(len(feats), num_samples)
+        q = model.points_of(Hn)
+        E = model.energy_points(F_all, q.expand(len(feats), *q.shape), s0).float().cpu().numpy()
+    poses = Hn.cpu().double().numpy()
+    poses[:, :3, 3] = poses[:, :3, 3] * NORM_SCALE + obj.mean(0)
+    eg = E[0]
+    ep = E[1] if part is not None else E[0]
+    ok = np.isfinite(eg) & np.isfinite(ep) & np.isfinite(poses).all((1, 2))
+    if not keep_all:
+        extra = getattr(model, "checkpoint_extra", {}) or {}
+        gt = cfg.global_threshold if cfg.global_threshold is not None else extra.get("global_threshold", np.inf)
+        pt = cfg.part_threshold if cfg.part_threshold is not None else extra.get("part_threshold", np.inf)
+        ok &= eg <= gt
+        if part is not None and guided:
+            ok &= ep <= pt
+        if part is not None and (not guided or cfg.part_geometric_filter):
+            ok &= part_contact_mask(poses, obj, part, gripper)
+    idx = np.flatnonzero(ok)
+    idx = idx[np.argsort(eg[idx], kind="stable")]
+    widths = grasp_widths(poses[idx], obj, gripper)
+    disc = (getattr(model, "discriminators", None) or {}).get("on_generator")
+    score = np.full(len(idx), np.nan)
+    if disc is not None and len(idx):
+        score = disc.score(model, F_all, torch.as_tensor(poses[idx], dtype=torch.float32, device=dev)).astype(np.float64)
+    return Candidates(poses[idx], widths, eg[idx].astype(np.float64), ep[idx].astype(np.float64),
+                      score, num_samples, time.perf_counter() - t0)

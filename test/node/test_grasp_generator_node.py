@@ -1,0 +1,91 @@
+"""grasp_generator in-process with the committed weights: ranked part grasps, bad-input statuses."""
+from __future__ import annotations
+
+import numpy as np
+import pytest
+import rclpy
+import trimesh
+from grasp_msgs.msg import Grasp
+from grasp_msgs.srv import GenerateGrasps
+from rosharness import InProcess
+from sensor_msgs.msg import PointCloud2
+
+from grasp_nodes import conversions as cv
+from grasp_nodes.nodes.common import ConfigError
+from grasp_nodes.nodes.grasp_generator import GraspGenerator
+from grasp_nodes.objects import make_object
+from grasp_nodes.status import Status
+
+OFFSET = np.array([0.65, 0.1, -0.18])
+
+
+@pytest.fixture(scope="module")
+def graph():
+    g = InProcess(lambda ctx: GraspGenerator(context=ctx, namespace="left_arm"))
+    yield g
+    g.close()
+
+
+@pytest.fixture(scope="module")
+def mug_clouds():
+    obj = make_object("mug", 7)
+    mesh = trimesh.Trimesh(obj.vertices, obj.faces, process=False)
+    pts, face = trimesh.sample.sample_surface(mesh, 3000, seed=0)
+    handle = obj.face_part[face] == obj.part_names.index("handle")
+    return pts + OFFSET, pts[handle] + OFFSET
+
+
+def request(obj, part, n=64, seed=3, arm=Grasp.LEFT):
+    return GenerateGrasps.Request(object_cloud=cv.numpy_to_cloud(obj, "base", 9),
+                                  region_cloud=cv.numpy_to_cloud(part, "base", 9) if part is not None
+                                  else PointCloud2(), num_samples=n, num_returned=16, seed=seed, arm=arm)
+
+
+def test_part_guided_candidates(graph, mug_clouds):
+    obj, part = mug_clouds
+    r = graph.call(GenerateGrasps, "left_arm/generate_grasps", request(obj, part))
+    assert r.status == Status.SUCCESS, r.message
+    assert 0 < len(r.grasps) <= 16 and r.sampling_time_s > 0
+    scores = [g.score for g in r.grasps]
+    assert scores == sorted(scores, reverse=True)
+    for g in r.grasps:
+        assert g.pose.header.frame_id == "base" and g.arm == Grasp.LEFT
+        assert 0.004 <= g.width <= 0.0457
+        T = cv.pose_to_matrix(g.pose.pose)
+        # the grasp centre lies near the handle it was guided to
+        assert np.min(np.linalg.norm(part - T[:3, 3], axis=1)) < 0.05
+
+
+def test_seeded_requests_repeat(graph, mug_clouds):
+    obj, part = mug_clouds
+    a = graph.call(GenerateGrasps, "left_arm/generate_grasps", request(obj, part, seed=5))
+    b = graph.call(GenerateGrasps, "left_arm/generate_grasps", request(obj, part, seed=5))
+    assert [g.pose.pose.position.x for g in a.grasps] == [g.pose.pose.position.x for g in b.grasps]
+
+
+def test_unconstrained_when_no_region(graph, mug_clouds):
+    r = graph.call(GenerateGrasps, "left_arm/generate_grasps", request(mug_clouds[0], None))
+    assert r.status == Status.SUCCESS and "unconstrained" in r.message
+
+
+def test_bad_input(graph, mug_clouds):
+    obj, part = mug_clouds
+    call = lambda req: graph.call(GenerateGrasps, "left_arm/generate_grasps", req)  # noqa: E731
+    assert call(request(obj[:10], None)).status == Status.NO_DATA
+    assert call(request(obj, part + [2.0, 0, 0])).status == Status.NO_PART
+    assert call(request(obj, part, n=0)).status == Status.INVALID_REQUEST
+    assert call(request(obj, part, arm=9)).status == Status.INVALID_REQUEST
+    nan = request(obj, part)
+    raw = np.frombuffer(bytes(nan.object_cloud.data), np.float32).copy()
+    raw[5] = np.nan
+    nan.object_cloud.data = raw.tobytes()
+    assert call(nan).status == Status.INVALID_REQUEST
+    huge = np.random.default_rng(0).normal(size=(1_000_000, 3)) * 0.05 + OFFSET
+    r = call(request(huge, None, n=16))
+    assert r.status in (Status.SUCCESS, Status.NO_GRASP), r.message
+
+
+def test_missing_checkpoint_fails_fast(tmp_path):
+    with pytest.raises(ConfigError, match="not found"):
+        InProcess(lambda ctx: GraspGenerator(context=ctx, parameter_overrides=[
+            rclpy.parameter.Parameter("checkpoint", value=str(tmp_path / "none.pt"))]))

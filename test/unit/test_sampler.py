@@ -1,0 +1,144 @@
+"""Annealed Langevin on SE(3) converges on a toy energy; generate() validates its clouds."""
+import numpy as np
+import pytest
+import torch
+
+from grasp_nodes.diffusion import se3
+from grasp_nodes.diffusion.model import GraspEnergyModel, ModelConfig
+from grasp_nodes.diffusion.sampler import (Candidates, CloudError, EmptyCloudError,
+                                           NonFiniteCloudError, PartNotOnObjectError,
+                                           grasp_widths, langevin_se3, generate, prepare_cloud)
+from grasp_nodes.gripper import load_gripper
+
+torch.set_num_threads(1)
+
+T_STAR = se3.make_pose(se3.so3_exp(torch.tensor([0.3, -1.2, 2.0], dtype=torch.float64)),
+                       torch.tensor([0.1, -0.05, 0.2], dtype=torch.float64))
+
+
+SIG = torch.exp(torch.linspace(0, np.log(30.0), 10, dtype=torch.float64))
+
+
+def sig_fn(k):
+    """Level k: (translation, rotation) width, from the bowl's own (0.01 m, 0.1 rad) up 30x."""
+    return 0.01 * float(SIG[k]), 0.1 * float(SIG[k])
+
+
+def toy_energy(H, k):
+    """Quadratic bowl with its minimum at T_STAR, widened to the width of level k (what a
+    noise-conditioned energy learns: the data density convolved with the level's noise)."""
+    st, sr = sig_fn(k)
+    dt = H[..., :3, 3] - T_STAR[:3, 3]
+    rot = 3 - torch.einsum("...ij,ij->...", H[..., :3, :3], T_STAR[:3, :3])
+    return (dt ** 2).sum(-1) / (2 * st ** 2) + rot / sr ** 2
+
+
+def _init(n, seed=0):
+    g = torch.Generator().manual_seed(seed)
+    return se3.make_pose(se3.random_rotations(n, g, torch.float64),
+                         torch.randn(n, 3, generator=g, dtype=torch.float64) * 0.2), g
+
+
+def test_langevin_converges_to_toy_minimum():
+    H0, g = _init(64)
+    H = langevin_se3(toy_energy, H0, 10, sig_fn,
+                     steps_per_level=10, refine_steps=100, step_scale=0.25, noise_scale=1.0,
+                     generator=g)
+    dt, dr = se3.geodesic_distance(H, T_STAR.expand_as(H))
+    # a few chains can sit on the saddle of the trace energy (angle pi); most must converge
+    assert (dt < 1e-3).float().mean() > 0.95
+    assert (dr < 1e-2).float().mean() > 0.9
+    R = H[:, :3, :3]
+    assert torch.allclose(R.transpose(1, 2) @ R, torch.eye(3, dtype=torch.float64).expand_as(R), atol=1e-9)
+
+
+def test_grad_fn_matches_autograd_path():
+    H0, g = _init(16, seed=1)
+
+    def grad_fn(H, k):
+        d = torch.zeros(H.shape[0], 6, dtype=H.dtype, requires_grad=True)
+        e = toy_energy(H @ se3.se3_exp(d), k)
+        return e.detach(), torch.autograd.grad(e.sum(), d)[0]
+
+    a = langevin_se3(toy_energy, H0, 3, sig_fn, 2, 5, noise_scale=0.0)
+    b = langevin_se3(None, H0, 3, sig_fn, 2, 5, noise_scale=0.0, grad_fn=grad_fn)
+    assert torch.allclose(a, b, atol=1e-10)
+
+
+def test_deterministic_descent_lowers_energy():
+    H0, _ = _init(32, seed=2)
+    H = langevin_se3(toy_energy, H0, 1, sig_fn, 1, 30, step_scale=0.1, noise_scale=0.0)
+    assert (toy_energy(H, 0) < toy_energy(H0, 0)).all()
+
+
+# --- generate() on an untrained model: shapes, typed outputs and input validation -------------
+@pytest.fixture(scope="module")
+def model():
+    torch.manual_seed(0)
+    m = GraspEnergyModel(ModelConfig()).eval()
+    m.requires_grad_(False)
+    return m
+
+
+def _box_cloud(n=600, seed=0):
+    r = np.random.default_rng(seed)
+    p = r.uniform(-1, 1, (n, 3)) * [0.03, 0.05, 0.06]
+    ax = r.integers(0, 3, n)
+    p[np.arange(n), ax] = np.sign(p[np.arange(n), ax]) * np.array([0.03, 0.05, 0.06])[ax]
+    return p + [0.7, 0.0, 0.86]
+
+
+def test_generate_shapes_and_order(model):
+    cloud = _box_cloud()
+    part = cloud[cloud[:, 2] > 0.88]
+    c = generate(model, cloud, part, num_samples=16, seed=3)
+    assert isinstance(c, Candidates) and c.n_sampled == 16
+    n = len(c)
+    assert c.poses.shape == (n, 4, 4) and c.widths.shape == (n,) and c.part_energy.shape == (n,)
+    assert np.all(np.diff(c.global_energy) >= 0)
+    R = c.poses[:, :3, :3]
+    assert np.allclose(R.transpose(0, 2, 1) @ R, np.eye(3), atol=1e-5)
+    g = load_gripper("baxter_electric")
+    assert np.all((c.widths >= g.min_width) & (c.widths <= g.max_width))
+    u = generate(model, cloud, None, num_samples=8, seed=3)
+    assert len(u) == 8 and u.poses.dtype == np.float64
+    assert u.disc_score.shape == (8,) and np.isnan(u.disc_score).all()   # no discriminator
+    # same seed, same result
+    c2 = generate(model, cloud, part, num_samples=16, seed=3)
+    np.testing.assert_allclose(c.poses, c2.poses)
+
+
+def test_bad_clouds_raise_clear_errors(model):
+    cloud = _box_cloud()
+    with pytest.raises(EmptyCloudError):
+        generate(model, np.zeros((0, 3)), None, 4)
+    with pytest.raises(EmptyCloudError):
+        generate(model, cloud[:49], None, 4)
+    bad = cloud.copy()
+    bad[5, 1] = np.nan
+    with pytest.raises(NonFiniteCloudError):
+        generate(model, bad, None, 4)
+    with pytest.raises(PartNotOnObjectError):
+        generate(model, cloud, cloud + [0.5, 0, 0], 4)
+    with pytest.raises(CloudError):
+        generate(model, cloud[:, :2], None, 4)
+    assert issubclass(CloudError, ValueError)
+
+
+def test_million_point_cloud_is_downsampled(model):
+    r = np.random.default_rng(0)
+    big = _box_cloud(1_000_000, seed=1)
+    small = prepare_cloud(big, "object cloud", r)
+    assert small.shape == (1024, 3) and small.dtype == np.float32
+    c = generate(model, big, None, num_samples=4, seed=0)
+    assert c.sample_s < 20.0            # bounded; the figure itself belongs to the bench
+
+
+def test_widths_from_cloud():
+    g = load_gripper("baxter_electric")
+    pts = np.array([[0.01, 0, 0], [-0.012, 0.001, 0.002], [0.03, 0.0, 0.1]])   # last outside the pads
+    w = grasp_widths(np.eye(4)[None], pts, g)
+    # symmetric opening that clears the farther point (0.012 m) by 5 mm per side
+    assert np.isclose(w[0], 2 * (0.012 + 0.005))
+    assert np.isclose(grasp_widths(np.eye(4)[None], pts, g, clearance=0.0)[0], 0.024)
+    assert np.isclose(grasp_widths(np.eye(4)[None], pts + [0, 1, 0], g)[0], g.max_width)
