@@ -64,7 +64,7 @@ arm_ik:
       check_collisions: true
 grasp_planner:
   ros__parameters:
-    num_samples: 128
+    num_samples: 256
     num_returned: 32
-    max_ik_attempts: 8
+    max_ik_attempts: 16
     pregrasp_offset_m: 0.10

@@ -3,7 +3,7 @@
     grasp-nodes parse "pick up the mug by its handle" --json
     grasp-nodes ground --bag bags/mug_handle --object mug --part handle --png masks.png
     grasp-nodes generate --bag bags/mug_handle --object mug --part handle --png grasps.png
-    grasp-nodes plan --bag bags/pot_handles "lift the pot with both hands by its handles"
+    grasp-nodes plan --bag bags/basin_rim "lift the basin with both hands by its rim"
     grasp-nodes scenes --out bags/mug_handle --target mug --instruction "..." --seed 3
     grasp-nodes bench render [--quick]
     grasp-nodes dataset --help

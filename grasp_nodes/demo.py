@@ -1,8 +1,8 @@
 """The main job (`make demo`): replay a bundled scene bag through the running multi-process graph.
 
-Starts the nodes as separate processes (localhost-only DDS, a private domain id), plays the bag
-with bag_player, waits for the instruction and a synchronised frame, calls the graph's services
-and prints the result as JSON; writes a picture of the scene with what the graph found.
+Starts every node of the graph as its own process (localhost-only DDS, a private domain id),
+loops the bag with bag_player, calls plan_grasp with the bag's instruction, prints the plan as
+JSON (grasps, joint solutions, stage timings) and writes a picture of the planned grippers.
 """
 from __future__ import annotations
 
@@ -13,123 +13,221 @@ import threading
 import time
 from pathlib import Path
 
+from .bringup import GRAPH as NODES
 from .bringup import Graph, graph_env
 from .paths import bags_dir
 
-NODES = [("instruction_parser", "")]
+
+class GraphSession:
+    """The whole graph running as processes with a bag looping through it, and a client.
+
+        with GraphSession(bag, log_dir) as s:
+            res = s.plan("pick up the mug by its handle", timeout_s=30)
+    """
+
+    def __init__(self, bag: Path, log_dir: Path, domain_id: int | None = None, timeout_s: float = 90.0):
+        self.bag, self.log_dir, self.timeout_s = Path(bag), Path(log_dir), timeout_s
+        self.domain_id = domain_id if domain_id is not None else 100 + os.getpid() % 100
+        self.graph = Graph(graph_env(self.domain_id), self.log_dir)
+        self.got: dict = {}
+
+    def _wait(self, pred, what, limit):
+        deadline = time.monotonic() + limit
+        while not pred():
+            if self.graph.dead():
+                raise RuntimeError(f"node(s) exited {self.graph.dead()} while waiting for {what} "
+                                   f"(logs in {self.log_dir})")
+            if time.monotonic() > deadline:
+                raise TimeoutError(f"timed out waiting for {what} (logs in {self.log_dir})")
+            time.sleep(0.02)
+
+    def __enter__(self) -> "GraphSession":
+        import rclpy
+        from grasp_msgs.msg import SceneGroundTruth
+        from grasp_msgs.srv import (GenerateGrasps, GroundParts, ParseInstruction, PlanGrasp, SelectGraspPair,
+                                    SolveIK)
+        from rclpy.context import Context
+        from rclpy.executors import SingleThreadedExecutor
+        from sensor_msgs.msg import CameraInfo, Image
+        from std_msgs.msg import String
+
+        from .nodes.common import LATCHED_QOS, SENSOR_QOS
+        self.ctx = Context()
+        rclpy.init(context=self.ctx, domain_id=self.domain_id)
+        self.node = rclpy.create_node("grasp_demo", context=self.ctx)
+        lock = threading.Lock()
+
+        def keep(key):
+            def cb(msg):
+                with lock:
+                    self.got.setdefault(key, msg)
+            return cb
+
+        self.node.create_subscription(Image, "camera/color/image_raw", keep("color"), SENSOR_QOS)
+        self.node.create_subscription(CameraInfo, "camera/color/camera_info", keep("info"), LATCHED_QOS)
+        self.node.create_subscription(SceneGroundTruth, "scene/ground_truth", keep("gt"), SENSOR_QOS)
+        self.node.create_subscription(String, "instruction", keep("instruction"), LATCHED_QOS)
+        self.ex = SingleThreadedExecutor(context=self.ctx)
+        self.ex.add_node(self.node)
+        threading.Thread(target=self.ex.spin, daemon=True).start()
+        try:
+            self.graph.start_graph(NODES)
+            self.plan_cli = self.node.create_client(PlanGrasp, "plan_grasp")
+            # every node is up when its service is (the parser loads its embedding model first)
+            peers = [self.node.create_client(s, n) for s, n in (
+                (ParseInstruction, "parse_instruction"), (GroundParts, "ground_parts"),
+                (GenerateGrasps, "left_arm/generate_grasps"), (GenerateGrasps, "right_arm/generate_grasps"),
+                (SelectGraspPair, "select_grasp_pair"), (SolveIK, "solve_ik"))] + [self.plan_cli]
+            for cli in peers:
+                self._wait(cli.service_is_ready, f"the {cli.srv_name} service", self.timeout_s)
+            # loop the bag so the grounding node always has a recent synchronised frame
+            self.graph.start("bag_player", "", "-p", f"bag_path:={self.bag}", "-p", "loop:=true",
+                             "-p", "exit_when_done:=false")
+            self._wait(lambda: all(k in self.got for k in ("color", "info", "gt", "instruction")),
+                       "the bag's first frame", self.timeout_s)
+            # part_grounding discovers the player on its own time: wait until it holds a frame
+            from .status import Status
+            ground_cli = peers[1]
+
+            def grounding_has_frame():
+                fut = ground_cli.call_async(GroundParts.Request(object=""))
+                self._wait(fut.done, "ground_parts", 10.0)
+                if fut.result().status == Status.NO_DATA:
+                    time.sleep(0.1)
+                    return False
+                return True
+            self._wait(grounding_has_frame, "part_grounding to receive a synchronised frame", self.timeout_s)
+        except BaseException:
+            self.__exit__(None, None, None)
+            raise
+        return self
+
+    def plan(self, text: str | None = None, timeout_s: float | None = None):
+        from grasp_msgs.srv import PlanGrasp
+        timeout_s = float(timeout_s or self.timeout_s)
+        fut = self.plan_cli.call_async(PlanGrasp.Request(instruction=text or self.got["instruction"].data,
+                                                         timeout_s=timeout_s))
+        self._wait(fut.done, "plan_grasp", timeout_s + 10)
+        return fut.result()
+
+    def __exit__(self, *exc) -> None:
+        import rclpy
+        if hasattr(self, "ex"):
+            self.ex.shutdown()
+            self.node.destroy_node()
+        rclpy.try_shutdown(context=self.ctx)
+        self.exit_codes = self.graph.stop()
 
 
 def run_demo(bag: Path, out: Path, instruction: str | None = None, domain_id: int | None = None,
-             timeout_s: float = 60.0) -> dict:
-    import rclpy
-    from grasp_msgs.msg import SceneGroundTruth
-    from grasp_msgs.srv import ParseInstruction
-    from rclpy.context import Context
-    from rclpy.executors import SingleThreadedExecutor
-    from sensor_msgs.msg import Image
-    from std_msgs.msg import String
-
+             timeout_s: float = 90.0, attempts_max: int = 3) -> dict:
+    """Start the whole graph, loop the bag through it, call plan_grasp (again, up to
+    ``attempts_max`` times, while it fails), print the plan and draw the result."""
     from . import conversions as cv
-    from .nodes.common import LATCHED_QOS, SENSOR_QOS
+    from .cellconfig import load_cell_config
     from .status import Status
 
-    domain_id = domain_id if domain_id is not None else 100 + os.getpid() % 100
-    env = graph_env(domain_id)
-    os.environ.update({k: env[k] for k in ("ROS_DOMAIN_ID", "ROS_AUTOMATIC_DISCOVERY_RANGE",
-                                           "FASTRTPS_DEFAULT_PROFILES_FILE")})
     out.mkdir(parents=True, exist_ok=True)
-    graph = Graph(env, out / "logs")
     t0 = time.monotonic()
-    report: dict = {"bag": str(bag), "domain_id": domain_id}
-    ctx = Context()
-    rclpy.init(context=ctx, domain_id=domain_id)
-    node = rclpy.create_node("grasp_demo", context=ctx)
-    got: dict = {}
-    lock = threading.Lock()
-
-    def keep(key):
-        def cb(msg):
-            with lock:
-                got.setdefault(key, msg)
-        return cb
-
-    node.create_subscription(Image, "camera/color/image_raw", keep("color"), SENSOR_QOS)
-    node.create_subscription(SceneGroundTruth, "scene/ground_truth", keep("gt"), SENSOR_QOS)
-    node.create_subscription(String, "instruction", keep("instruction"), LATCHED_QOS)
-    ex = SingleThreadedExecutor(context=ctx)
-    ex.add_node(node)
-    spin = threading.Thread(target=ex.spin, daemon=True)
-    spin.start()
-
-    def wait(pred, what, limit):
-        deadline = time.monotonic() + limit
-        while not pred():
-            if time.monotonic() > deadline:
-                raise TimeoutError(f"demo: timed out waiting for {what} (logs in {graph.log_dir})")
-            time.sleep(0.02)
-
+    session = GraphSession(bag, out / "logs", domain_id, timeout_s)
+    report: dict = {"bag": str(bag), "domain_id": session.domain_id}
     try:
-        graph.start_graph(NODES)
-        parse_cli = node.create_client(ParseInstruction, "parse_instruction")
-        wait(parse_cli.service_is_ready, "the parse_instruction service", timeout_s)
-        graph.start("bag_player", "", "-p", f"bag_path:={bag}", "-p", "wait_for_subscribers:=1",
-                    "-p", "topics:=['/camera/color/image_raw','/scene/ground_truth','/instruction',"
-                    "'/camera/aligned_depth_to_color/image_raw','/camera/color/camera_info','/camera/extrinsic']")
-        wait(lambda: all(k in got for k in ("color", "gt", "instruction")), "the bag's first frame", timeout_s)
-        text = instruction or got["instruction"].data
-        report["instruction"] = text
-        t_parse = time.monotonic()
-        fut = parse_cli.call_async(ParseInstruction.Request(text=text))
-        wait(fut.done, "parse_instruction", timeout_s)
-        res = fut.result()
-        report["timings_s"] = {"parse": round(time.monotonic() - t_parse, 4)}
-        report["parse"] = {"status": Status(res.status).name, "message": res.message}
-        if res.status == Status.SUCCESS:
-            report["parse"].update(cv.parsed_msg_to_dict(res.result))
-        color = cv.image_to_numpy(got["color"])
-        gt = got["gt"]
-        instance = cv.image_to_numpy(gt.instance)
-        part = cv.image_to_numpy(gt.part)
-        report["scene"] = [f"{c} {k}" for c, k in zip(gt.colours, gt.categories)]
-        picture = out / "demo.png"
-        _draw(picture, color, instance, part, gt, report)
-        report["picture"] = str(picture)
-        wait(lambda: graph.procs["bag_player"].poll() is not None, "bag_player to finish", timeout_s)
+        with session as s:
+            text = instruction or s.got["instruction"].data
+            report["instruction"] = text
+            # like a task executive, try again (new samples, a newer frame) when a plan fails
+            attempts = []
+            for _ in range(attempts_max):
+                t_plan = time.monotonic()
+                res = s.plan(text)
+                attempts.append({"status": Status(res.status).name, "message": res.message,
+                                 "wall_s": round(time.monotonic() - t_plan, 3)})
+                if res.status == Status.SUCCESS:
+                    break
+            report["attempts"] = attempts
+            report["plan_wall_s"] = attempts[-1]["wall_s"]
+            report.update(plan_to_dict(res))
+            gt = s.got["gt"]
+            report["scene"] = [f"{c} {k}" for c, k in zip(gt.colours, gt.categories)]
+            picture = out / "demo.png"
+            draw_plan(picture, cv.image_to_numpy(s.got["color"]), cv.camera_info_to_intrinsics(s.got["info"]),
+                      load_cell_config().camera.T_base_camera, res, gt, report)
+            report["picture"] = str(picture)
     finally:
-        ex.shutdown()
-        node.destroy_node()
-        rclpy.try_shutdown(context=ctx)
-        report["exit_codes"] = graph.stop()
+        report["exit_codes"] = getattr(session, "exit_codes", {})
         report["wall_s"] = round(time.monotonic() - t0, 2)
     return report
 
 
-def _draw(path: Path, color, instance, part, gt, report) -> None:
+def plan_to_dict(res) -> dict:
+    """A PlanGrasp response as a plain dict (what the demo prints)."""
+    from . import conversions as cv
+    from .status import Status
+    d = {"status": Status(res.status).name, "message": res.message,
+         "mode": "dual" if res.mode else "single",
+         "parsed": cv.parsed_msg_to_dict(res.parsed) if res.parsed.object else None,
+         "timings_s": {t.stage: round(t.duration_s, 4) for t in res.timings}}
+    if res.status == Status.SUCCESS:
+        d["grasps"] = []
+        for g, gj, pj in zip(res.grasps, res.grasp_joints, res.pregrasp_joints):
+            p, q = g.pose.pose.position, g.pose.pose.orientation
+            d["grasps"].append({
+                "arm": "left" if g.arm == 0 else "right", "frame": g.pose.header.frame_id,
+                "position_m": [round(p.x, 4), round(p.y, 4), round(p.z, 4)],
+                "orientation_xyzw": [round(q.x, 4), round(q.y, 4), round(q.z, 4), round(q.w, 4)],
+                "width_m": round(g.width, 6), "global_energy": round(g.global_energy, 3),
+                "part_energy": round(g.part_energy, 3), "score": round(g.score, 3),
+                "grasp_joints": dict(zip(gj.name, [round(v, 4) for v in gj.position])),
+                "pregrasp_joints": dict(zip(pj.name, [round(v, 4) for v in pj.position]))})
+    return d
+
+
+def draw_plan(path: Path, color, intr, T_base_camera, res, gt, report) -> None:
+    """The colour image with the requested part outlined (ground truth, for the eye) and the
+    planned grippers (their collision boxes) projected into it."""
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
     import numpy as np
 
-    fig, ax = plt.subplots(1, 1, figsize=(8, 6))
+    from . import conversions as cv
+    from .gripper import load_gripper
+
+    fig, ax = plt.subplots(1, 1, figsize=(9, 7))
     ax.imshow(color)
-    parsed = report.get("parse", {})
+    parsed = report.get("parsed") or {}
     obj, parts = parsed.get("object"), parsed.get("parts") or []
-    title = f"\"{report.get('instruction', '')}\" -> {parsed.get('status')}"
-    if obj:
-        title += f": {obj} {'+'.join(parts) or '(whole)'} [{parsed.get('mode')}]"
-        # Requested part of the matching ground-truth object, outlined (a reference for the eye).
-        for i, cat in enumerate(gt.categories):
-            if cat != obj:
-                continue
+    instance, part = cv.image_to_numpy(gt.instance), cv.image_to_numpy(gt.part)
+    overlay = np.zeros((*instance.shape, 4))
+    for i, cat in enumerate(gt.categories):
+        if cat == obj:
             names = gt.part_names[i].split(",")
-            mask = instance == i + 1
-            overlay = np.zeros((*mask.shape, 4))
-            overlay[mask] = (0.2, 0.6, 1.0, 0.25)
             for p in set(parts):
                 if p in names:
-                    overlay[mask & (part == names.index(p))] = (1.0, 0.1, 0.1, 0.6)
-            ax.imshow(overlay)
+                    overlay[(instance == i + 1) & (part == names.index(p))] = (1.0, 0.9, 0.1, 0.45)
+    ax.imshow(overlay)
+    T_cam_base = np.linalg.inv(T_base_camera)
+    gripper = load_gripper("baxter_electric")
+    edges = [(0, 1), (1, 3), (3, 2), (2, 0), (4, 5), (5, 7), (7, 6), (6, 4), (0, 4), (1, 5), (2, 6), (3, 7)]
+    corners = np.array([[sx, sy, sz] for sx in (-0.5, 0.5) for sy in (-0.5, 0.5) for sz in (-0.5, 0.5)])
+    for g in res.grasps:
+        T = cv.pose_to_matrix(g.pose.pose)
+        colour = "lime" if g.arm == 0 else "deepskyblue"
+        for ext, Tb in gripper.collision_boxes(g.width):
+            P = (T @ Tb)[:3, :3] @ (corners * ext).T + (T @ Tb)[:3, 3:4]
+            C = T_cam_base[:3, :3] @ P + T_cam_base[:3, 3:4]
+            uv = np.stack([intr.fx * C[0] / C[2] + intr.cx, intr.fy * C[1] / C[2] + intr.cy])
+            for a, b in edges:
+                ax.plot(uv[0, [a, b]], uv[1, [a, b]], color=colour, lw=1.2)
+        ax.plot([], [], color=colour, label=f"{'left' if g.arm == 0 else 'right'} arm, score {g.score:.2f}")
+    title = f"\"{report.get('instruction', '')}\" -> {report.get('status')}"
+    if obj:
+        title += f": {obj} {'+'.join(parts) or '(whole)'} [{report.get('mode')}]"
     ax.set_title(title, fontsize=9)
+    if res.grasps:
+        ax.legend(loc="lower right", fontsize=8)
+    ax.set_xlim(0, color.shape[1])
+    ax.set_ylim(color.shape[0], 0)
     ax.axis("off")
     fig.tight_layout()
     fig.savefig(path, dpi=100)
@@ -145,7 +243,7 @@ def main(argv=None) -> int:
     args = ap.parse_args(argv)
     report = run_demo(args.bag, args.out, args.instruction, timeout_s=args.timeout)
     print(json.dumps(report, indent=2))
-    ok = report.get("parse", {}).get("status") == "SUCCESS" and all(c == 0 for c in report["exit_codes"].values())
+    ok = report.get("status") == "SUCCESS" and all(c == 0 for c in report["exit_codes"].values())
     return 0 if ok else 1
 
 

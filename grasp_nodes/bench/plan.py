@@ -1,6 +1,6 @@
 """End-to-end plan_grasp latency by stage, the whole graph running as processes.
 
-For each bundled bag (single-arm mug, dual-arm pot) the graph is brought up once with the bag
+For each bundled bag (single-arm mug, dual-arm basin) the graph is brought up once with the bag
 looping through it, then plan_grasp is called repeatedly with the bag's instruction (the
 generators are seeded differently on each call by the planner's seed 0 = random). Reports the
 median wall time of plan_grasp as the client sees it, the median of each stage as the planner
@@ -17,7 +17,7 @@ import numpy as np
 from ..paths import bags_dir
 from ..status import Status
 
-BAGS = {"single": "mug_handle", "dual": "pot_handles"}
+BAGS = {"single": "mug_handle", "dual": "basin_rim"}
 
 
 def run(quick: bool = False) -> dict:

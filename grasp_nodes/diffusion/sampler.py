@@ -22,6 +22,7 @@ import time
 from dataclasses import dataclass
 
 import numpy as np
+from scipy.spatial import cKDTree
 import torch
 
 from .se3 import make_pose, random_rotations, se3_exp
@@ -149,13 +150,14 @@ class Candidates:
     disc_score: np.ndarray
     n_sampled: int = 0
     sample_s: float = 0.0
+    relaxed: bool = False     # True: no grasp met the part-energy threshold; ranked by part energy
 
     def __len__(self):
         return len(self.poses)
 
     def top(self, k: int) -> "Candidates":
         return Candidates(self.poses[:k], self.widths[:k], self.global_energy[:k],
-                          self.part_energy[:k], self.disc_score[:k], self.n_sampled, self.sample_s)
+                          self.part_energy[:k], self.disc_score[:k], self.n_sampled, self.sample_s, self.relaxed)
 
 
 def _region(poses, cloud, gripper, margin=0.004):
@@ -184,7 +186,6 @@ def grasp_widths(poses: np.ndarray, cloud: np.ndarray, gripper, clearance: float
 def part_contact_mask(poses, cloud, part_cloud, gripper, tol: float = 0.005) -> np.ndarray:
     """(N,) bool: the cloud points where each finger would touch (outermost +x / -x points
     between the pads) both lie within ``tol`` of the part cloud."""
-    from scipy.spatial import cKDTree
     if len(poses) == 0:
         return np.zeros(0, bool)
     loc, inside = _region(poses, cloud, gripper)
@@ -229,7 +230,6 @@ def generate(model, object_cloud, part_cloud=None, num_samples: int = 128, seed:
     obj = prepare_cloud(object_cloud, "object cloud", rng)
     part = None
     if part_cloud is not None:
-        from scipy.spatial import cKDTree
         part = prepare_cloud(part_cloud, "part cloud", rng, min_points=MIN_PART_POINTS)
         d = cKDTree(obj).query(part, distance_upper_bound=0.01)[0]
         if not np.isfinite(d).any():
@@ -277,21 +277,34 @@ def generate(model, object_cloud, part_cloud=None, num_samples: int = 128, seed:
     eg = E[0]
     ep = E[1] if part is not None else E[0]
     ok = np.isfinite(eg) & np.isfinite(ep) & np.isfinite(poses).all((1, 2))
+    # contacts and widths on the object cloud densified by the part points: the object cloud is
+    # downsampled for the network (1024 points: ~1 cm apart on a pot), the part cloud is not
+    surface = obj if part is None else np.vstack([obj, part])
+    relaxed = False
     if not keep_all:
         extra = getattr(model, "checkpoint_extra", {}) or {}
         gt = cfg.global_threshold if cfg.global_threshold is not None else extra.get("global_threshold", np.inf)
         pt = cfg.part_threshold if cfg.part_threshold is not None else extra.get("part_threshold", np.inf)
         ok &= eg <= gt
-        if part is not None and guided:
-            ok &= ep <= pt
         if part is not None and (not guided or cfg.part_geometric_filter):
-            ok &= part_contact_mask(poses, obj, part, gripper)
+            # contact tolerance follows the part cloud's density (a far handle is sparse)
+            spacing = float(np.median(cKDTree(part).query(part, k=2)[0][:, 1])) if len(part) > 1 else 0.0
+            ok &= part_contact_mask(poses, surface, part, gripper, tol=max(0.005, 1.5 * spacing))
+        if part is not None and guided:
+            strict = ok & (ep <= pt)
+            # a part cloud unlike the training parts (a few dozen points of a far handle) can put
+            # every part energy above the calibrated threshold: then rank by part energy instead
+            relaxed = not strict.any() and ok.any()
+            ok = ok if relaxed else strict
     idx = np.flatnonzero(ok)
     idx = idx[np.argsort(eg[idx], kind="stable")]
-    widths = grasp_widths(poses[idx], obj, gripper)
+    widths = grasp_widths(poses[idx], surface, gripper)
     disc = (getattr(model, "discriminators", None) or {}).get("on_generator")
     score = np.full(len(idx), np.nan)
     if disc is not None and len(idx):
         score = disc.score(model, F_all, torch.as_tensor(poses[idx], dtype=torch.float32, device=dev)).astype(np.float64)
+    if relaxed:
+        idx_order = np.argsort(ep[idx], kind="stable")
+        idx, widths, score = idx[idx_order], widths[idx_order], score[idx_order]
     return Candidates(poses[idx], widths, eg[idx].astype(np.float64), ep[idx].astype(np.float64),
-                      score, num_samples, time.perf_counter() - t0)
+                      score, num_samples, time.perf_counter() - t0, relaxed)

@@ -38,12 +38,16 @@ def remove_outliers(points: np.ndarray, k: int = 8, std_ratio: float = 2.0) -> n
 def principal_split(points: np.ndarray) -> np.ndarray:
     """(N,3) -> (N,) bool, True for half_a: split at the median along the xy principal axis
     (objects lie on the table), the axis oriented towards base +y (the left arm) or, when it is
-    across y, towards +x. The two halves never overlap."""
+    across y, towards +x; a footprint without a clear long axis (eigenvalue ratio < 1.5) is
+    split along base y, between the arms. The two halves never overlap."""
     xy = points[:, :2] - points[:, :2].mean(0)
     if len(points) < 2:
         return np.ones(len(points), dtype=bool)
     w, V = np.linalg.eigh(xy.T @ xy)
     a = V[:, 1]
+    if w[1] < 1.5 * w[0]:
+        # no clear long axis (a round rim, a square tray): split left/right, between the arms
+        a = np.array([0.0, 1.0])
     if abs(a[1]) > 0.3:
         a = a * np.sign(a[1])
     else:

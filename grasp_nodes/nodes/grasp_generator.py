@@ -111,7 +111,8 @@ class GraspGenerator(Node):
         response.sampling_time_s = float(cands.sample_s)
         response.status = int(Status.SUCCESS)
         response.message = (f"{len(response.grasps)} of {cands.n_sampled} sampled grasps "
-                            f"({'part-guided' if part is not None else 'unconstrained'}) in {cands.sample_s:.2f} s")
+                            f"({'part-guided' if part is not None else 'unconstrained'}) in {cands.sample_s:.2f} s"
+                            + ("; none met the part-energy threshold, ranked by part energy" if cands.relaxed else ""))
 
 
 def main(args=None):

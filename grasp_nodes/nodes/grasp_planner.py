@@ -36,6 +36,7 @@ class PlannerConfig:
     service_wait_s: float
     seed: int
     gripper: str
+    generate_retries: int
 
     def validate(self) -> "PlannerConfig":
         if self.num_samples < 1 or self.num_returned < 1 or self.max_ik_attempts < 1:
@@ -43,6 +44,16 @@ class PlannerConfig:
         if not 0 <= self.pregrasp_offset_m < 1 or not self.service_wait_s > 0:
             raise ConfigError("pregrasp_offset_m must be in [0, 1) and service_wait_s > 0")
         return self
+
+
+def reachable_first(grasps: list) -> list:
+    """Stable re-rank: grasps approaching upwards (from under the object: Baxter cannot reach
+    them over a table) go after the others; the generator's order is kept within each group."""
+    def upward(g):
+        q = g.pose.pose.orientation
+        # z component of the grasp frame's z axis (the approach direction)
+        return (1.0 - 2.0 * (q.x * q.x + q.y * q.y)) > 0.3
+    return sorted(grasps, key=upward)
 
 
 class Deadline:
@@ -57,9 +68,9 @@ class GraspPlanner(Node):
     def __init__(self, **kwargs):
         super().__init__("grasp_planner", **kwargs)
         self.cfg = PlannerConfig(
-            num_samples=declare(self, "num_samples", 128, "grasps sampled per arm", int_range=(1, 4096)),
+            num_samples=declare(self, "num_samples", 256, "grasps sampled per arm", int_range=(1, 4096)),
             num_returned=declare(self, "num_returned", 32, "ranked candidates kept per arm", int_range=(1, 4096)),
-            max_ik_attempts=declare(self, "max_ik_attempts", 8, "candidates (or pairs) tried for IK",
+            max_ik_attempts=declare(self, "max_ik_attempts", 16, "candidates (or pairs) tried for IK",
                                     int_range=(1, 1000)),
             pregrasp_offset_m=declare(self, "pregrasp_offset_m", 0.10, "pre-grasp back-off, m",
                                       float_range=(0.0, 0.99)),
@@ -68,6 +79,8 @@ class GraspPlanner(Node):
             seed=declare(self, "seed", 0, "sampling seed given to the generators (0 = random)",
                          int_range=(0, 2**31 - 1)),
             gripper=declare(self, "gripper", "baxter_electric", "gripper model for the markers", read_only=True),
+            generate_retries=declare(self, "generate_retries", 2, "new-seed retries when no grasp survives",
+                                     int_range=(0, 10)),
         ).validate()
         try:
             self.gripper = load_gripper(self.cfg.gripper)
@@ -159,15 +172,26 @@ class GraspPlanner(Node):
         out, errors = {}, {}
 
         def work(arm, region_cloud):
-            req = GenerateGrasps.Request(object_cloud=ground.object_cloud, region_cloud=region_cloud,
-                                         num_samples=self.cfg.num_samples, num_returned=self.cfg.num_returned,
-                                         seed=self.cfg.seed, arm=arm)
-            try:
-                out[arm] = stage(f"generate_{ARMS[arm]}", lambda: self._ok(
-                    self._call(self.gen_cli[arm], req, dl, f"generate ({ARMS[arm]} arm)"),
-                    f"generate ({ARMS[arm]} arm)")).grasps
-            except GraspNodesError as e:
-                errors[arm] = e
+            what = f"generate ({ARMS[arm]} arm)"
+            for attempt in range(1 + self.cfg.generate_retries):
+                # a retry (nothing survived the filters) samples again with another seed
+                seed = (self.cfg.seed + attempt) if self.cfg.seed else 0
+                req = GenerateGrasps.Request(object_cloud=ground.object_cloud, region_cloud=region_cloud,
+                                             num_samples=self.cfg.num_samples,
+                                             num_returned=self.cfg.num_returned, seed=seed, arm=arm)
+                try:
+                    res = stage(f"generate_{ARMS[arm]}", lambda: self._call(self.gen_cli[arm], req, dl, what))
+                except GraspNodesError as e:
+                    errors[arm] = e
+                    return
+                if res.status == Status.NO_GRASP and attempt < self.cfg.generate_retries:
+                    continue
+                try:
+                    out[arm] = reachable_first(self._ok(res, what).grasps)
+                    errors.pop(arm, None)
+                except GraspNodesError as e:
+                    errors[arm] = e
+                return
         threads = [threading.Thread(target=work, args=ar) for ar in arms_regions]
         for t in threads:
             t.start()

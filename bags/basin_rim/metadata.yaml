@@ -142,9 +142,9 @@ rosbag2_bagfile_information:
   compression_format: ''
   compression_mode: ''
   relative_file_paths:
-  - pot_handles_0.mcap
+  - basin_rim_0.mcap
   files:
-  - path: pot_handles_0.mcap
+  - path: basin_rim_0.mcap
     starting_time:
       nanoseconds_since_epoch: 1700000000000000000
     duration:
