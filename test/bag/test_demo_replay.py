@@ -14,18 +14,12 @@ import json
 import subprocess
 import sys
 
-import numpy as np
 import pytest
 from rosharness import ROOT, ros_env
 
-from grasp_nodes import conversions as cv
 from grasp_nodes.bags.scenebag import read_scene_frames
 from grasp_nodes.demo import GraphSession
-from grasp_nodes.grasping.contacts import close_fingers
-from grasp_nodes.grasping.mesh import mesh_from_object
-from grasp_nodes.gripper import load_gripper
-from grasp_nodes.kinematics import forward_kinematics, load_cell_model
-from grasp_nodes.objects import make_object
+from grasp_nodes.evaluation import plan_errors as check_plan
 from grasp_nodes.status import Status
 
 BAGS = sorted(p.name for p in (ROOT / "bags").iterdir() if (p / "metadata.yaml").is_file())
@@ -54,35 +48,9 @@ def test_demo_main_job(bag, domain_id, tmp_path):
 
 
 def plan_errors(res, bag) -> list[str]:
-    """Why a plan does not satisfy the ground truth (empty when it does)."""
     obj_name, parts, mode = EXPECTED[bag]
-    if res.status != Status.SUCCESS:
-        return [f"{Status(res.status).name}: {res.message}"]
     gt = read_scene_frames(ROOT / "bags" / bag)[0].ground_truth
-    i = list(gt.categories).index(obj_name)
-    obj = make_object(obj_name, int(gt.object_seeds[i]))
-    T_base_obj = cv.pose_to_matrix(gt.object_poses[i])
-    mesh, gripper = mesh_from_object(obj), load_gripper("baxter_electric")
-    label = obj.part_names.index(parts[0])
-    cell = load_cell_model()
-    data, _ = cell.data()
-    errors = []
-    if len(res.grasps) != (2 if mode == "dual" else 1):
-        errors.append(f"{len(res.grasps)} grasps for a {mode}-arm plan")
-    for g, js in zip(res.grasps, res.grasp_joints):
-        arm = "left" if g.arm == 0 else "right"
-        T = cv.pose_to_matrix(g.pose.pose)
-        c = close_fingers(mesh, gripper, np.linalg.inv(T_base_obj) @ T, min(g.width, gripper.max_width))
-        if c.parts != (label, label):
-            errors.append(f"{arm} grasp touches parts {c.parts}, not {label}")
-        q = cell.q_neutral.copy()
-        q[cell.arm_q_idx[arm]] = js.position
-        T_fk = forward_kinematics(cell, data, q, arm) @ cell.gripper.T_gripper_grasp
-        if np.linalg.norm(T_fk[:3, 3] - T[:3, 3]) > 2e-3 or np.linalg.norm(T_fk[:3, :3] - T[:3, :3]) > 3e-2:
-            errors.append(f"{arm} IK solution does not reproduce the grasp pose")
-    if mode == "dual" and {g.arm for g in res.grasps} != {0, 1}:
-        errors.append("dual plan does not use both arms")
-    return errors
+    return check_plan(res, gt, obj_name, parts[0], mode)
 
 
 @pytest.mark.parametrize("bag", BAGS)
