@@ -23,3 +23,13 @@ def top_grasp(y, z=0.08, x=0.0) -> np.ndarray:
     T[:3, :3] = R_DOWN
     T[:3, 3] = [x, y, z]
     return T
+
+
+def pose(x_axis, z_axis, origin) -> np.ndarray:
+    """A grasp pose (4,4) from its closing axis x, approach axis z and origin."""
+    x = np.asarray(x_axis, float)
+    z = np.asarray(z_axis, float)
+    T = np.eye(4)
+    T[:3, :3] = np.stack([x, np.cross(z, x), z], 1)
+    T[:3, 3] = origin
+    return T

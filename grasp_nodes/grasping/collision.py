@@ -62,16 +62,18 @@ def box_corners(extents, T) -> np.ndarray:
     return (_UNIT_CORNERS * np.asarray(extents)) @ T[:3, :3].T + T[:3, 3]
 
 
-def _check_pose(T: np.ndarray) -> np.ndarray:
+def check_pose(T, name: str = "pose") -> np.ndarray:
+    """(4,4) float array of a finite rigid transform, or ValueError naming ``name``."""
     T = np.asarray(T, float)
     if T.shape != (4, 4):
-        raise ValueError(f"pose must be (4,4), got {T.shape}")
+        raise ValueError(f"{name} must be (4,4), got {T.shape}")
     if not np.all(np.isfinite(T)):
-        raise ValueError("pose contains NaN or inf")
+        raise ValueError(f"{name} contains NaN or inf")
     R = T[:3, :3]
     if np.abs(R.T @ R - np.eye(3)).max() > 1e-4 or np.linalg.det(R) < 0:
-        raise ValueError("pose rotation is not orthonormal and right-handed")
+        raise ValueError(f"{name} rotation is not orthonormal and right-handed")
     return T
+
 
 
 def _box_signed_distance(bvh: ObjectBVH, box_obj, T_box: np.ndarray, ext: np.ndarray,
@@ -126,7 +128,7 @@ def check_collision_batch(gripper: GripperModel, T_obj_grasp, widths, object_bvh
         raise ValueError(f"T_obj_grasp must be (N,4,4), got {Ts.shape}")
     N = len(Ts)
     for T in Ts:
-        _check_pose(T)
+        check_pose(T)
     w = np.broadcast_to(np.asarray(widths, float), (N,))
     margin = float(margin)
     exact = with_distance or margin > 0
@@ -189,7 +191,7 @@ def gripper_gripper_collision(gripper_a: GripperModel, T_a, width_a, gripper_b: 
     Returns ``(collides, min_distance)``: collides when the boxes come closer than ``margin``
     (a safety margin, m); the distance is negative (penetration depth) when they intersect.
     """
-    Ta, Tb = _check_pose(T_a), _check_pose(T_b)
+    Ta, Tb = check_pose(T_a), check_pose(T_b)
     objs_a = [fcl.CollisionObject(fcl.Box(*e), fcl.Transform((Ta @ T)[:3, :3], (Ta @ T)[:3, 3]))
               for e, T in gripper_a.collision_boxes(width_a)]
     objs_b = [fcl.CollisionObject(fcl.Box(*e), fcl.Transform((Tb @ T)[:3, :3], (Tb @ T)[:3, 3]))

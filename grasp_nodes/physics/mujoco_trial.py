@@ -32,6 +32,7 @@ import numpy as np
 from scipy.spatial import ConvexHull, QhullError
 
 from ..gripper import GripperModel
+from ..grasping.collision import check_pose
 from ..grasping.mesh import mesh_from_object
 
 __all__ = ["TrialConfig", "TrialResult", "TrialModel", "build_trial_model", "run_trial",
@@ -86,16 +87,6 @@ class TrialResult:
         return REASONS.index(self.reason)
 
 
-def _check_pose(T) -> np.ndarray:
-    T = np.asarray(T, float)
-    if T.shape != (4, 4):
-        raise ValueError(f"T_obj_grasp must be (4,4), got {T.shape}")
-    if not np.all(np.isfinite(T)):
-        raise ValueError("T_obj_grasp contains NaN or inf")
-    R = T[:3, :3]
-    if np.abs(R.T @ R - np.eye(3)).max() > 1e-4 or np.linalg.det(R) < 0:
-        raise ValueError("T_obj_grasp rotation is not orthonormal and right-handed")
-    return T
 
 
 def _fmt(a) -> str:
@@ -290,7 +281,7 @@ class TrialModel:
         return d.xmat[self.b_hand].reshape(3, 3).T @ (p - d.xpos[self.b_hand])
 
     def run(self, T_obj_grasp, seed: int = 0) -> TrialResult:
-        T = _check_pose(T_obj_grasp)
+        T = check_pose(T_obj_grasp, "T_obj_grasp")
         m, d, g, cfg = self.model, self.data, self.gripper, self.cfg
         rng = np.random.default_rng(seed)
         signs = rng.choice([-1.0, 1.0], size=4)
@@ -414,7 +405,7 @@ def _cached_model(obj, gripper, cfg) -> TrialModel:
 def run_trial(obj, T_obj_grasp, gripper: GripperModel, seed: int = 0,
               cfg: TrialConfig | None = None) -> TrialResult:
     """One lift-and-shake trial; the compiled scene is cached per (object, gripper, config)."""
-    _check_pose(T_obj_grasp)
+    check_pose(T_obj_grasp, "T_obj_grasp")
     return _cached_model(obj, gripper, cfg or TrialConfig()).run(T_obj_grasp, seed)
 
 
@@ -425,6 +416,6 @@ def run_trials(obj, T_obj_grasp, gripper: GripperModel, seed: int = 0,
     if Ts.ndim != 3 or Ts.shape[1:] != (4, 4):
         raise ValueError(f"T_obj_grasp must be (N,4,4), got {Ts.shape}")
     for T in Ts:
-        _check_pose(T)
+        check_pose(T, "T_obj_grasp")
     tm = _cached_model(obj, gripper, cfg or TrialConfig())
     return [tm.run(T, seed + i) for i, T in enumerate(Ts)]

@@ -12,15 +12,7 @@ from grasp_nodes.grasping.mesh import mesh_from_object
 from grasp_nodes.grasping.shapes import SimpleObject, box_object, cylinder_object, mug_like_object
 from grasp_nodes.physics.mujoco_trial import (REASONS, TrialConfig, build_trial_model, run_trial,
                                               run_trials)
-
-
-def pose(x_axis, z_axis, origin):
-    x = np.asarray(x_axis, float)
-    z = np.asarray(z_axis, float)
-    T = np.eye(4)
-    T[:3, :3] = np.stack([x, np.cross(z, x), z], 1)
-    T[:3, 3] = origin
-    return T
+from geometry_fixtures import pose
 
 
 @pytest.fixture(scope="module")

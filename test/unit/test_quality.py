@@ -13,15 +13,7 @@ from grasp_nodes.grasping.quality import (contact_wrenches, dual_grasp_quality, 
 from grasp_nodes.grasping.shapes import box_object, cylinder_object, mug_like_object
 
 MU = 1.0
-
-
-def pose(x_axis, z_axis, origin):
-    x = np.asarray(x_axis, float)
-    z = np.asarray(z_axis, float)
-    T = np.eye(4)
-    T[:3, :3] = np.stack([x, np.cross(z, x), z], 1)
-    T[:3, 3] = origin
-    return T
+from geometry_fixtures import pose
 
 
 @pytest.fixture(scope="module")
