@@ -11,7 +11,6 @@ import threading
 from dataclasses import dataclass
 
 import numpy as np
-from grasp_msgs.msg import Grasp
 from grasp_msgs.srv import SolveIK
 from rclpy.callback_groups import MutuallyExclusiveCallbackGroup
 from rclpy.node import Node
@@ -20,10 +19,7 @@ from sensor_msgs.msg import JointState
 from .. import conversions as cv
 from ..kinematics import IKConfig, load_cell_model, solve_grasp_ik
 from ..status import GraspNodesError, Status
-from .common import ConfigError, declare, guarded, run
-
-ARM_NAMES = {Grasp.LEFT: "left", Grasp.RIGHT: "right"}
-
+from .common import ARM_NAMES, ConfigError, declare, guarded, run
 
 @dataclass(frozen=True)
 class ArmIKConfig:

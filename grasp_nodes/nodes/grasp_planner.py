@@ -22,10 +22,7 @@ from visualization_msgs.msg import Marker, MarkerArray
 from .. import conversions as cv
 from ..gripper import load_gripper
 from ..status import GraspNodesError, Status
-from .common import LATCHED_QOS, ConfigError, declare, guarded, run
-
-ARMS = {Grasp.LEFT: "left", Grasp.RIGHT: "right"}
-
+from .common import ARM_NAMES, LATCHED_QOS, ConfigError, declare, guarded, run
 
 @dataclass(frozen=True)
 class PlannerConfig:
@@ -163,7 +160,7 @@ class GraspPlanner(Node):
         response.timings = timings
         response.status = int(Status.SUCCESS)
         response.message = (f"{'dual' if parsed.mode else 'single'}-arm plan for {parsed.object} "
-                            f"({', '.join(ARMS[g.arm] for g in grasps)}) in "
+                            f"({', '.join(ARM_NAMES[g.arm] for g in grasps)}) in "
                             f"{sum(t.duration_s for t in timings):.2f} s")
         self._publish_markers(grasps)
 
@@ -172,7 +169,7 @@ class GraspPlanner(Node):
         out, errors = {}, {}
 
         def work(arm, region_cloud):
-            what = f"generate ({ARMS[arm]} arm)"
+            what = f"generate ({ARM_NAMES[arm]} arm)"
             for attempt in range(1 + self.cfg.generate_retries):
                 # a retry (nothing survived the filters) samples again with another seed
                 seed = (self.cfg.seed + attempt) if self.cfg.seed else 0
@@ -180,7 +177,7 @@ class GraspPlanner(Node):
                                              num_samples=self.cfg.num_samples,
                                              num_returned=self.cfg.num_returned, seed=seed, arm=arm)
                 try:
-                    res = stage(f"generate_{ARMS[arm]}", lambda: self._call(self.gen_cli[arm], req, dl, what))
+                    res = stage(f"generate_{ARM_NAMES[arm]}", lambda: self._call(self.gen_cli[arm], req, dl, what))
                 except GraspNodesError as e:
                     errors[arm] = e
                     return
@@ -219,7 +216,7 @@ class GraspPlanner(Node):
         for arm in order:
             cands = self._generate([(arm, ground.region_clouds[0])], ground, dl, stage)[arm]
             if not cands:
-                last = GraspNodesError(Status.NO_GRASP, f"no grasp candidates for the {ARMS[arm]} arm")
+                last = GraspNodesError(Status.NO_GRASP, f"no grasp candidates for the {ARM_NAMES[arm]} arm")
                 continue
             for g in cands[: self.cfg.max_ik_attempts]:
                 g.arm = arm
@@ -269,7 +266,7 @@ class GraspPlanner(Node):
         for k, g in enumerate(grasps):
             T = cv.pose_to_matrix(g.pose.pose)
             for b, (ext, Tb) in enumerate(self.gripper.collision_boxes(g.width)):
-                m = Marker(type=Marker.CUBE, action=Marker.ADD, ns=f"grasp_{ARMS.get(g.arm, 'arm')}", id=10 * k + b)
+                m = Marker(type=Marker.CUBE, action=Marker.ADD, ns=f"grasp_{ARM_NAMES.get(g.arm, 'arm')}", id=10 * k + b)
                 m.header = g.pose.header
                 m.pose = cv.matrix_to_pose(T @ Tb)
                 m.scale.x, m.scale.y, m.scale.z = (float(v) for v in ext)

@@ -27,3 +27,10 @@ def test_defaults_and_constants():
     assert RegionSpec().part_instance == -1
     assert (Grasp.LEFT, Grasp.RIGHT) == (0, 1)
     assert (ParsedInstruction.MODE_SINGLE, ParsedInstruction.MODE_DUAL) == (0, 1)
+
+
+def test_arm_names_match_grasp_constants():
+    from grasp_msgs.msg import Grasp
+
+    from grasp_nodes.nodes.common import ARM_NAMES
+    assert ARM_NAMES == {Grasp.LEFT: "left", Grasp.RIGHT: "right"}
