@@ -30,13 +30,14 @@ class GraphSession:
         self.domain_id = domain_id if domain_id is not None else 100 + os.getpid() % 100
         self.graph = Graph(graph_env(self.domain_id), self.log_dir)
         self.got: dict = {}
+        self.allow_dead: set[str] = set()   # nodes a caller stops on purpose (fault tests)
 
     def _wait(self, pred, what, limit):
         deadline = time.monotonic() + limit
         while not pred():
-            if self.graph.dead():
-                raise RuntimeError(f"node(s) exited {self.graph.dead()} while waiting for {what} "
-                                   f"(logs in {self.log_dir})")
+            dead = {k: v for k, v in self.graph.dead().items() if k not in self.allow_dead}
+            if dead:
+                raise RuntimeError(f"node(s) exited {dead} while waiting for {what} (logs in {self.log_dir})")
             if time.monotonic() > deadline:
                 raise TimeoutError(f"timed out waiting for {what} (logs in {self.log_dir})")
             time.sleep(0.02)

@@ -10,6 +10,7 @@ one cloud per region (base frame, stamped with the colour stamp), mono8 masks an
 from __future__ import annotations
 
 import threading
+import time
 from collections import deque
 from dataclasses import dataclass, replace
 
@@ -69,6 +70,7 @@ class ApproxSync:
         self.slop_ns = int(slop_ns)
         self.q = {k: deque(maxlen=queue_size) for k in self.KEYS}
         self.latest = None          # (stamp_ns, color_msg, depth_msg, info_msg)
+        self.received = None        # steady-clock time the latest frame was completed
         self.lock = threading.Lock()
 
     def add(self, key: str, msg) -> None:
@@ -83,8 +85,10 @@ class ApproxSync:
             i = min(self.q["info"], key=lambda x: abs(x[0] - st), default=None)
             if d is None or i is None or abs(d[0] - st) > self.slop_ns or abs(i[0] - st) > self.slop_ns:
                 continue
-            if self.latest is None or st >= self.latest[0]:
-                self.latest = (st, c, d[1], i[1])
+            # the newest match wins; a stamp jump backwards (a bag replay looping, a sensor
+            # restart) is accepted too, since everything older was dropped at the last match
+            self.latest = (st, c, d[1], i[1])
+            self.received = time.monotonic()
             for k, lim in (("color", st), ("depth", d[0]), ("info", i[0])):
                 while self.q[k] and self.q[k][0][0] <= lim:
                     self.q[k].popleft()
@@ -93,6 +97,11 @@ class ApproxSync:
     def get(self):
         with self.lock:
             return self.latest
+
+    def age_s(self) -> float:
+        """Seconds since the latest frame was completed (inf when none): a stalled camera."""
+        with self.lock:
+            return float("inf") if self.received is None else time.monotonic() - self.received
 
 
 class PartGrounding(Node):
@@ -169,10 +178,12 @@ class PartGrounding(Node):
         if frame is None:
             raise GraspNodesError(Status.NO_DATA, "no synchronised colour/depth/camera_info frame received yet")
         stamp_ns, cmsg, dmsg, imsg = frame
-        age = (self.get_clock().now().nanoseconds - stamp_ns) / 1e9
+        # age by arrival on the steady clock: replayed bags carry old stamps, and a stalled
+        # camera is one whose frames stopped arriving
+        age = self.sync.age_s()
         limits = [x for x in (float(request.max_frame_age_s), self.cfg.max_frame_age_s) if x > 0]
         if limits and age > min(limits):
-            raise GraspNodesError(Status.NO_DATA, f"latest frame is {age:.2f} s old, older than "
+            raise GraspNodesError(Status.NO_DATA, f"latest frame is {age:.2f} s old (no frame since), older than "
                                   f"max_frame_age_s {min(limits):.2f}")
         color = cv.image_to_numpy(cmsg)
         if color.ndim != 3:
