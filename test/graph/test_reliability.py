@@ -68,3 +68,31 @@ def test_camera_stall_and_recovery(domain_id, tmp_path):
         s.graph.start("bag_player", "", "-p", f"bag_path:={BAG}", "-p", "loop:=true", "-p", "exit_when_done:=false")
         wait_for(lambda: ground(0.5).status == Status.SUCCESS, 30, period=0.2, what="grounding to recover")
     assert all(code == 0 for code in s.exit_codes.values()), s.exit_codes
+
+
+def degraded_bag(src, dst):
+    """A copy of ``src`` with a dropped depth image, duplicated messages and frames whose log
+    times run backwards against their stamps."""
+    from grasp_nodes.bags import BagReader, BagWriter
+    reader = BagReader(src)
+    msgs = list(reader.messages())
+    depth = "/camera/aligned_depth_to_color/image_raw"
+    first_depth = next(i for i, m in enumerate(msgs) if m.topic == depth)
+    kept = [m for i, m in enumerate(msgs) if i != first_depth]                  # dropped
+    kept += [m for m in kept if m.topic in ("/camera/color/image_raw", depth)]    # duplicated
+    t0 = min(m.log_time_ns for m in kept)
+    t1 = max(m.log_time_ns for m in kept)
+    with BagWriter(dst) as w:
+        for m in kept:
+            w.add_topic(m.topic, reader.topics[m.topic].type)
+            w.write(m.topic, m.data, t0 + t1 - m.log_time_ns)                       # out of order
+    return len(msgs), len(kept)
+
+
+def test_degraded_bag_still_plans(domain_id, tmp_path):
+    n_src, n_dst = degraded_bag(BAG, tmp_path / "bad")
+    assert n_dst > n_src
+    with GraphSession(tmp_path / "bad", tmp_path / "logs", domain_id=domain_id, timeout_s=120) as s:
+        res = plan_until_success(s)
+        assert res.status == Status.SUCCESS, res.message
+    assert all(code == 0 for code in s.exit_codes.values()), s.exit_codes
