@@ -65,40 +65,33 @@ class BagPlayer(Node):
         self.played = 0
         self._stop = threading.Event()
         try:
-            self.reader = BagReader(self.cfg.bag_path)
+            self._open()
         except BagError as e:
+            # one clear error line (also on /rosout), then shut down with EXIT_BAD_BAG
             self.get_logger().error(f"cannot play bag: {e}")
             self.exit_code = EXIT_BAD_BAG
-            self.reader = None
             self._thread = threading.Thread(target=self._shutdown_soon, daemon=True)
             self._thread.start()
             return
-        wanted = [t for t in self.cfg.topics if t]
-        missing = [t for t in wanted if t not in self.reader.topics]
-        if missing:
-            self.get_logger().error(f"cannot play bag: no topic(s) {', '.join(missing)} in {self.cfg.bag_path}")
-            self.exit_code = EXIT_BAD_BAG
-            self._thread = threading.Thread(target=self._shutdown_soon, daemon=True)
-            self._thread.start()
-            return
-        self.topic_names = wanted or sorted(self.reader.topics)
-        self.pubs = {}
-        for t in self.topic_names:
-            typ = self.reader.topics[t].type
-            try:
-                cls = msg_class(typ)
-            except BagError as e:
-                self.get_logger().error(f"cannot play bag: {e}")
-                self.exit_code = EXIT_BAD_BAG
-                self._thread = threading.Thread(target=self._shutdown_soon, daemon=True)
-                self._thread.start()
-                return
-            self.pubs[t] = self.create_publisher(cls, t, LATCHED_QOS if typ in LATCHED_TYPES else SENSOR_QOS)
         self.get_logger().info(
             f"playing {self.cfg.bag_path}: {self.reader.message_count} messages on {len(self.pubs)} topics, "
             f"rate {self.cfg.rate}, loop {self.cfg.loop}, offset {self.cfg.start_offset_s} s")
         self._thread = threading.Thread(target=self._play, daemon=True)
         self._thread.start()
+
+    def _open(self) -> None:
+        """Open the bag and a publisher per played topic; BagError when any of it fails."""
+        self.reader = BagReader(self.cfg.bag_path)
+        wanted = [t for t in self.cfg.topics if t]
+        missing = [t for t in wanted if t not in self.reader.topics]
+        if missing:
+            raise BagError(f"no topic(s) {', '.join(missing)} in {self.cfg.bag_path}")
+        self.topic_names = wanted or sorted(self.reader.topics)
+        self.pubs = {}
+        for t in self.topic_names:
+            typ = self.reader.topics[t].type
+            self.pubs[t] = self.create_publisher(msg_class(typ), t,
+                                                 LATCHED_QOS if typ in LATCHED_TYPES else SENSOR_QOS)
 
     def _shutdown_soon(self):
         time.sleep(0.2)  # let the error reach /rosout

@@ -13,6 +13,22 @@ TOPICS = ["/camera/color/image_raw", "/camera/aligned_depth_to_color/image_raw",
           "/camera/extrinsic", "/instruction"]
 
 
+def start(procs, layout, exe: str, env, log, **params) -> Proc:
+    """Start an installed executable with ``-p name:=value`` parameters; it joins ``procs``."""
+    args = [a for k, v in params.items() for a in ("-p", f"{k}:={v}")]
+    p = Proc([str(layout.exe(exe)), "--ros-args", *args], env, log)
+    procs.append(p)
+    return p
+
+
+def start_recorder(procs, layout, env, tmp_path, topics, dst, **params) -> Proc:
+    topic_list = "[" + ",".join(f"'{t}'" for t in topics) + "]"
+    rec = start(procs, layout, "scene_recorder", env, tmp_path / "rec.log", topics=topic_list,
+                output_path=dst, **params)
+    rec.wait_output("recording", timeout=30)
+    return rec
+
+
 def make_bag(path, n=6, size=(480, 640)):
     rng = np.random.default_rng(5)
     intr = Intrinsics(size[1], size[0], 615.0, 615.0, size[1] / 2, size[0] / 2)
@@ -28,18 +44,13 @@ def test_play_then_record_equals(install_layout, domain_id, tmp_path):
     src, dst = tmp_path / "src", tmp_path / "rec"
     make_bag(src)
     env = ros_env(domain_id, install_layout.env())
-    topics = "[" + ",".join(f"'{t}'" for t in TOPICS) + "]"
     with processes() as procs:
-        rec = Proc([str(install_layout.exe("scene_recorder")), "--ros-args", "-p", f"topics:={topics}",
-                    "-p", f"output_path:={dst}"], env, tmp_path / "rec.log")
-        procs.append(rec)
-        rec.wait_output("recording", timeout=30)
-        play = Proc([str(install_layout.exe("bag_player")), "--ros-args", "-p", f"bag_path:={src}",
-                     "-p", "wait_for_subscribers:=1", "-p", "wait_timeout_s:=30.0"], env, tmp_path / "play.log")
-        procs.append(play)
+        rec = start_recorder(procs, install_layout, env, tmp_path, TOPICS, dst)
+        play = start(procs, install_layout, "bag_player", env, tmp_path / "play.log", bag_path=src,
+                     wait_for_subscribers=1, wait_timeout_s=30.0)
         assert play.wait(60) == 0, play.output()
         assert "playback finished: 25 messages" in play.output()
-        # wait until the recorder has everything (it logs subscriptions; poll the bag after a flush)
+        # the recorder is still running when the player is done (stopping it finalises the bag)
         wait_for(lambda: rec.p.poll() is None, 1)
         assert rec.stop() == 0, rec.output()
     # DDS pads serialized payloads to 4 bytes, so compare the decoded messages (payload + stamps).
@@ -57,14 +68,9 @@ def test_player_rate_and_offset(install_layout, domain_id, tmp_path):
     make_bag(src, n=10, size=(48, 64))
     env = ros_env(domain_id, install_layout.env())
     with processes() as procs:
-        rec = Proc([str(install_layout.exe("scene_recorder")), "--ros-args", "-p",
-                    "topics:=['/camera/color/image_raw']", "-p", f"output_path:={dst}"], env, tmp_path / "rec.log")
-        procs.append(rec)
-        rec.wait_output("recording", timeout=30)
-        play = Proc([str(install_layout.exe("bag_player")), "--ros-args", "-p", f"bag_path:={src}",
-                     "-p", "rate:=4.0", "-p", "start_offset_s:=0.5", "-p", "topics:=['/camera/color/image_raw']",
-                     "-p", "wait_for_subscribers:=1"], env, tmp_path / "play.log")
-        procs.append(play)
+        rec = start_recorder(procs, install_layout, env, tmp_path, ["/camera/color/image_raw"], dst)
+        play = start(procs, install_layout, "bag_player", env, tmp_path / "play.log", bag_path=src, rate=4.0,
+                     start_offset_s=0.5, topics="['/camera/color/image_raw']", wait_for_subscribers=1)
         assert play.wait(60) == 0, play.output()
         assert rec.stop() == 0
     msgs = list(BagReader(dst).messages())
@@ -102,15 +108,10 @@ def test_recorder_killed_mid_recording_leaves_a_readable_bag(install_layout, dom
     make_bag(src, n=30, size=(48, 64))
     env = ros_env(domain_id, install_layout.env())
     with processes() as procs:
-        rec = Proc([str(install_layout.exe("scene_recorder")), "--ros-args", "-p",
-                    "topics:=['/camera/color/image_raw']", "-p", f"output_path:={dst}",
-                    "-p", "flush_period_s:=0.2"], env, tmp_path / "rec.log")
-        procs.append(rec)
-        rec.wait_output("recording", timeout=30)
-        play = Proc([str(install_layout.exe("bag_player")), "--ros-args", "-p", f"bag_path:={src}",
-                     "-p", "topics:=['/camera/color/image_raw']", "-p", "wait_for_subscribers:=1"],
-                    env, tmp_path / "play.log")
-        procs.append(play)
+        rec = start_recorder(procs, install_layout, env, tmp_path, ["/camera/color/image_raw"], dst,
+                             flush_period_s=0.2)
+        play = start(procs, install_layout, "bag_player", env, tmp_path / "play.log", bag_path=src,
+                     topics="['/camera/color/image_raw']", wait_for_subscribers=1)
         assert play.wait(60) == 0
         wait_for(lambda: "subscribed" in rec.output(), 5)
         import time as _t
