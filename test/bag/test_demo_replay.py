@@ -39,10 +39,11 @@ def test_demo_main_job(bag, domain_id, tmp_path):
                        capture_output=True, text=True, timeout=400)
     report = json.loads(r.stdout[r.stdout.index("{"):])
     assert report["status"] in Status.__members__ and report["attempts"]
-    assert r.returncode == (0 if report["status"] == "SUCCESS" else 1)
+    # clean exits first: a node that did not exit 0 is the likelier cause of a non-zero demo
+    assert all(code == 0 for code in report["exit_codes"].values()), report["exit_codes"]
+    assert r.returncode == (0 if report["status"] == "SUCCESS" else 1), (report["status"], r.stderr[-2000:])
     obj, parts, mode = EXPECTED[bag]
     assert (report["parsed"]["object"], report["parsed"]["parts"], report["mode"]) == (obj, parts, mode)
-    assert all(code == 0 for code in report["exit_codes"].values()), report["exit_codes"]
     png = out / "demo.png"
     assert png.is_file() and png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
 
