@@ -27,6 +27,7 @@ import json
 import os
 import sys
 import time
+import zipfile
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -130,15 +131,44 @@ def generate_instance(category: str, seed: int, cfg: GenerateConfig, out_dir) ->
     out = Path(out_dir) / "instances"
     out.mkdir(parents=True, exist_ok=True)
     path = out / f"{category}_{seed}.npz"
-    np.savez_compressed(path, poses=poses.astype(np.float32), widths=widths.astype(np.float32),
+    tmp = out / f".{category}_{seed}.{os.getpid()}.tmp.npz"
+    np.savez_compressed(tmp, poses=poses.astype(np.float32), widths=widths.astype(np.float32),
                         sampled_part=sampled_part, part_names=np.array(obj.part_names),
                         category=np.array(category), seed=np.array(seed),
-                        gripper=np.array(gripper.name), **labels)
-    n_sim = int((labels["sim_reason"] != 6).sum())
-    return dict(category=category, seed=int(seed), file=str(path.relative_to(out_dir)),
-                n=int(len(poses)), n_simulated=n_sim, part_names=list(obj.part_names),
-                default_part=None if part is None else obj.part_names[part],
-                sample_s=round(t1 - t0, 3), label_s=round(t2 - t1, 3))
+                        gripper=np.array(gripper.name), config=np.array(_config_key(cfg)),
+                        timing=np.array([t1 - t0, t2 - t1]), **labels)
+    os.replace(tmp, path)
+    return _summary(path, out_dir)
+
+
+def _config_key(cfg: GenerateConfig) -> str:
+    return json.dumps(cfg.__dict__, sort_keys=True)
+
+
+def _summary(path: Path, out_dir) -> dict:
+    """Index entry of one written instance file (also used when resuming)."""
+    with np.load(path) as z:
+        names = [str(n) for n in z["part_names"]]
+        sp = z["sampled_part"]
+        dp = int(sp.max()) if len(sp) and sp.max() >= 0 else None
+        timing = z["timing"] if "timing" in z else np.zeros(2)
+        return dict(category=str(z["category"]), seed=int(z["seed"]),
+                    file=str(Path(path).relative_to(out_dir)), n=int(len(z["poses"])),
+                    n_simulated=int((z["sim_reason"] != 6).sum()), part_names=names,
+                    default_part=None if dp is None else names[dp],
+                    sample_s=round(float(timing[0]), 3), label_s=round(float(timing[1]), 3))
+
+
+def _done(out_dir: Path, category: str, seed: int, cfg: GenerateConfig) -> Path | None:
+    """The instance file if it exists, is readable and was made with this config."""
+    path = out_dir / "instances" / f"{category}_{seed}.npz"
+    try:
+        with np.load(path) as z:
+            if "config" in z and str(z["config"]) == _config_key(cfg):
+                return path
+    except (OSError, ValueError, KeyError, EOFError, zipfile.BadZipFile):
+        return None
+    return None
 
 
 def _run_local(tasks, cfg, out_dir, workers: int, progress: bool):
@@ -162,7 +192,7 @@ def _run_ray(tasks, cfg, out_dir, address: str, progress: bool):
     try:
         import ray
     except ImportError as e:
-        raise RuntimeError("--ray-address needs the 'ray' package (pip install ray==2.60.0); "
+        raise RuntimeError("--ray-address needs the 'ray' package (pip install ray==2.58.0); "
                            "without it use the local pool (--workers)") from e
     from tqdm import tqdm
     if not ray.is_initialized():
@@ -183,15 +213,28 @@ def _run_ray(tasks, cfg, out_dir, address: str, progress: bool):
 
 
 def generate(tasks, cfg: GenerateConfig, out_dir, workers: int = 1, ray_address: str | None = None,
-             progress: bool = True) -> dict:
-    """Generate every (category, seed) task; writes the index and datasheet; returns the sheet."""
+             progress: bool = True, resume: bool = True) -> dict:
+    """Generate every (category, seed) task; writes the index and datasheet; returns the sheet.
+
+    With ``resume`` an instance file already written with the same config is kept, so a run
+    that was stopped continues where it stopped (instance files are written atomically).
+    """
     out_dir = Path(out_dir)
     out_dir.mkdir(parents=True, exist_ok=True)
     t0 = time.perf_counter()
-    if ray_address:
-        results = _run_ray(tasks, cfg, out_dir, ray_address, progress)
-    else:
-        results = _run_local(tasks, cfg, out_dir, workers, progress)
+    results, todo = [], []
+    for c, s in tasks:
+        path = _done(out_dir, c, s, cfg) if resume else None
+        if path is not None:
+            results.append(_summary(path, out_dir))
+        else:
+            todo.append((c, s))
+    if results and progress:
+        print(f"resuming: {len(results)} of {len(tasks)} instances already written", file=sys.stderr)
+    if todo and ray_address:
+        results += _run_ray(todo, cfg, out_dir, ray_address, progress)
+    elif todo:
+        results += _run_local(todo, cfg, out_dir, workers, progress)
     wall = time.perf_counter() - t0
     results.sort(key=lambda r: (r["category"], r["seed"]))
     with open(out_dir / "index.json", "w", encoding="utf-8") as fh:
@@ -303,6 +346,8 @@ def main(argv=None) -> int:
     ap.add_argument("--ray-address", default=None,
                     help="Ray cluster address ('auto', 'ray://host:10001', or 'local')")
     ap.add_argument("--no-progress", action="store_true")
+    ap.add_argument("--fresh", action="store_true",
+                    help="regenerate every instance (default: keep files made with the same config)")
     a = ap.parse_args(argv)
     cats = a.categories or list(CATEGORIES)
     bad = [c for c in cats if c not in CATEGORIES]
@@ -317,7 +362,7 @@ def main(argv=None) -> int:
     tasks = [(c, a.seed_offset + i) for c in cats for i in range(a.instances)]
     try:
         sheet = generate(tasks, cfg, a.out, workers=a.workers, ray_address=a.ray_address,
-                         progress=not a.no_progress)
+                         progress=not a.no_progress, resume=not a.fresh)
     except (RuntimeError, ValueError) as e:
         print(f"dataset generation failed: {e}", file=sys.stderr)
         return 1

@@ -54,23 +54,42 @@ def test_generate_pool_datasheet_and_cli(tmp_path):
     assert main(["--out", str(out), "--categories", "unicorn"]) == 2
 
 
-def test_ray_path_is_lazy_and_clear(tmp_path):
+def test_ray_local_instance_matches_the_process_pool(tmp_path):
+    """The Ray path (a local Ray instance) writes the same labelled files as the local pool."""
+    import ray
+    tasks = [("knife", 0), ("bottle", 1)]
+    cfg = GenerateConfig(grasps=6)
+    pool = generate(tasks, cfg, tmp_path / "pool", workers=1, progress=False)
+    ray.init(num_cpus=2, include_dashboard=False, log_to_driver=False)
     try:
-        import ray  # noqa: F401
-    except ImportError:
-        with pytest.raises(RuntimeError, match="ray"):
-            generate([("knife", 0)], GenerateConfig(grasps=4), tmp_path, ray_address="local",
-                     progress=False)
-        assert main(["--out", str(tmp_path), "--categories", "knife", "--instances", "1",
-                     "--grasps", "4", "--ray-address", "local", "--no-progress"]) == 1
-    else:
-        ray.init(num_cpus=1, include_dashboard=False, log_to_driver=False)
-        try:
-            sheet = generate([("knife", 0)], GenerateConfig(grasps=4), tmp_path,
-                             ray_address="local", progress=False)
-            assert sheet["totals"]["grasps"] == 4
-        finally:
-            ray.shutdown()
+        sheet = generate(tasks, cfg, tmp_path / "ray", ray_address="local", progress=False)
+    finally:
+        ray.shutdown()
+    assert sheet["totals"] == pool["totals"] and sheet["workers"] is None
+    for c, s in tasks:
+        a = np.load(tmp_path / "pool" / "instances" / f"{c}_{s}.npz")
+        b = np.load(tmp_path / "ray" / "instances" / f"{c}_{s}.npz")
+        for k in ("poses", "cfr", "fc", "part", "sim_success"):
+            assert np.array_equal(a[k], b[k]), (c, k)
+
+
+def test_resume_keeps_finished_instances_and_redoes_changed_config(tmp_path):
+    cfg = GenerateConfig(grasps=5, simulate=False)
+    generate([("knife", 0)], cfg, tmp_path, progress=False)
+    f = tmp_path / "instances" / "knife_0.npz"
+    mtime = f.stat().st_mtime_ns
+    sheet = generate([("knife", 0), ("bottle", 0)], cfg, tmp_path, progress=False)
+    assert f.stat().st_mtime_ns == mtime                      # kept, not regenerated
+    assert sheet["totals"]["grasps"] == 10
+    index = json.loads((tmp_path / "index.json").read_text())
+    assert sorted(i["category"] for i in index["instances"]) == ["bottle", "knife"]
+    # a different config regenerates; a truncated file is regenerated too
+    generate([("knife", 0)], GenerateConfig(grasps=7, simulate=False), tmp_path, progress=False)
+    assert len(np.load(f)["poses"]) == 7
+    f.write_bytes(f.read_bytes()[:100])
+    generate([("knife", 0)], GenerateConfig(grasps=7, simulate=False), tmp_path, progress=False)
+    assert len(np.load(f)["poses"]) == 7
+    assert not list((tmp_path / "instances").glob(".*tmp*"))
 
 
 @pytest.mark.parametrize("category", CATEGORIES)
