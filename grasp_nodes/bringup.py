@@ -69,9 +69,10 @@ class Graph:
                                            start_new_session=True)
         return self.procs[key]
 
-    def start_graph(self, nodes=GRAPH) -> None:
+    def start_graph(self, nodes=GRAPH, params: dict[str, list[str]] | None = None) -> None:
+        """Start ``nodes``; ``params`` maps an executable name to ``name:=value`` overrides."""
         for name, ns in nodes:
-            self.start(name, ns)
+            self.start(name, ns, *[a for kv in (params or {}).get(name, ()) for a in ("-p", kv)])
 
     def dead(self) -> dict:
         return {k: p.returncode for k, p in self.procs.items() if p.poll() is not None}

@@ -25,8 +25,10 @@ class GraphSession:
             res = s.plan("pick up the mug by its handle", timeout_s=30)
     """
 
-    def __init__(self, bag: Path, log_dir: Path, domain_id: int | None = None, timeout_s: float = 90.0):
+    def __init__(self, bag: Path, log_dir: Path, domain_id: int | None = None, timeout_s: float = 90.0,
+                 params: dict[str, list[str]] | None = None):
         self.bag, self.log_dir, self.timeout_s = Path(bag), Path(log_dir), timeout_s
+        self.params = params or {}   # executable -> ["name:=value", ...] overrides of config/cell.yaml
         self.domain_id = domain_id if domain_id is not None else 100 + os.getpid() % 100
         self.graph = Graph(graph_env(self.domain_id), self.log_dir)
         self.got: dict = {}
@@ -72,7 +74,7 @@ class GraphSession:
         self.ex.add_node(self.node)
         threading.Thread(target=self.ex.spin, daemon=True).start()
         try:
-            self.graph.start_graph(NODES)
+            self.graph.start_graph(NODES, self.params)
             self.plan_cli = self.node.create_client(PlanGrasp, "plan_grasp")
             # every node is up when its service is (the parser loads its embedding model first)
             peers = [self.node.create_client(s, n) for s, n in (

@@ -17,6 +17,9 @@ from .segment import SegmentConfig, segment_frame
 from .select import Instance, ObjectMatcher, select_target
 
 
+MAX_REGIONS = 8   # regions per request: two arms need at most two; more is a malformed request
+
+
 @dataclass(eq=False)
 class GroundingResult:
     """Payload valid only when status is SUCCESS.
@@ -73,6 +76,9 @@ class Grounder:
             return GroundingResult(e.status, e.message)
 
     def _ground(self, color, depth, camera, T_base_camera, obj_word, colour, position, regions):
+        if len(regions) > MAX_REGIONS:
+            raise GraspNodesError(Status.INVALID_REQUEST, f"{len(regions)} regions requested; at most "
+                                  f"{MAX_REGIONS} (one or two per arm)")
         tm = {}
         t0 = time.perf_counter()
         color = np.asarray(color)

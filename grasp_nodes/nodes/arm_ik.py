@@ -19,7 +19,7 @@ from sensor_msgs.msg import JointState
 from .. import conversions as cv
 from ..kinematics import IKConfig, load_cell_model, solve_grasp_ik
 from ..status import GraspNodesError, Status
-from .common import ARM_NAMES, ConfigError, declare, guarded, run
+from .common import ARM_NAMES, SERVICE_QOS, ConfigError, declare, guarded, run
 
 @dataclass(frozen=True)
 class ArmIKConfig:
@@ -59,7 +59,7 @@ class ArmIK(Node):
         self.data, self.gdata = self.cell.data()
         self._lock = threading.Lock()
         self.create_service(SolveIK, "solve_ik", guarded(self, SolveIK.Response, self._solve),
-                            callback_group=MutuallyExclusiveCallbackGroup())
+                            callback_group=MutuallyExclusiveCallbackGroup(), qos_profile=SERVICE_QOS)
         self.get_logger().info(f"arm_ik ready: {self.cell.model.nq} joints, "
                                f"{len(self.cell.collision.collisionPairs)} collision pairs, "
                                f"{self.cfg.ik.num_seeds} seeds")

@@ -22,7 +22,7 @@ from ..diffusion.model import load_generator
 from ..diffusion.sampler import CloudError, generate
 from ..paths import project_root
 from ..status import GraspNodesError, Status
-from .common import ConfigError, declare, guarded, run
+from .common import SERVICE_QOS, ConfigError, declare, guarded, run
 
 MAX_REQUEST_POINTS = 2_000_000
 
@@ -70,7 +70,7 @@ class GraspGenerator(Node):
             raise ConfigError(str(e)) from None
         self._lock = threading.Lock()
         self.create_service(GenerateGrasps, "generate_grasps", guarded(self, GenerateGrasps.Response, self._generate),
-                            callback_group=MutuallyExclusiveCallbackGroup())
+                            callback_group=MutuallyExclusiveCallbackGroup(), qos_profile=SERVICE_QOS)
         self.get_logger().info(f"grasp_generator ready: {arm} arm, {path}, device {self.cfg.device}, "
                                f"discriminators {sorted(getattr(self.model, 'discriminators', {}))}")
 

@@ -21,8 +21,9 @@ from visualization_msgs.msg import Marker, MarkerArray
 
 from .. import conversions as cv
 from ..gripper import load_gripper
+from ..planning.pairs import reachable_order
 from ..status import GraspNodesError, Status
-from .common import ARM_NAMES, LATCHED_QOS, ConfigError, declare, guarded, run
+from .common import ARM_NAMES, LATCHED_QOS, SERVICE_QOS, ConfigError, declare, guarded, run
 
 @dataclass(frozen=True)
 class PlannerConfig:
@@ -44,13 +45,11 @@ class PlannerConfig:
 
 
 def reachable_first(grasps: list) -> list:
-    """Stable re-rank: grasps approaching upwards (from under the object: Baxter cannot reach
-    them over a table) go after the others; the generator's order is kept within each group."""
-    def upward(g):
-        q = g.pose.pose.orientation
-        # z component of the grasp frame's z axis (the approach direction)
-        return (1.0 - 2.0 * (q.x * q.x + q.y * q.y)) > 0.3
-    return sorted(grasps, key=upward)
+    """The candidates in :func:`grasp_nodes.planning.pairs.reachable_order`."""
+    if not grasps:
+        return []
+    order = reachable_order(np.stack([cv.pose_to_matrix(g.pose.pose) for g in grasps]))
+    return [grasps[i] for i in order]
 
 
 class Deadline:
@@ -95,7 +94,7 @@ class GraspPlanner(Node):
         self.ik_cli = self.create_client(SolveIK, "solve_ik", callback_group=clients)
         self.markers = self.create_publisher(MarkerArray, "grasp_markers", LATCHED_QOS)
         self.create_service(PlanGrasp, "plan_grasp", guarded(self, PlanGrasp.Response, self._plan),
-                            callback_group=MutuallyExclusiveCallbackGroup())
+                            callback_group=MutuallyExclusiveCallbackGroup(), qos_profile=SERVICE_QOS)
         self.get_logger().info(f"grasp_planner ready: {self.cfg.num_samples} samples/arm, "
                                f"{self.cfg.max_ik_attempts} IK attempts")
 

@@ -15,7 +15,7 @@ from .. import conversions as cv
 from ..parsing import BACKENDS, make_parser
 from ..status import Status
 from ..vocabulary import load_vocabulary
-from .common import ConfigError, declare, guarded, run
+from .common import SERVICE_QOS, ConfigError, declare, guarded, run
 
 MAX_TEXT = 4096
 
@@ -67,7 +67,7 @@ class InstructionParser(Node):
         self.parser.warm_up()
         self.create_service(ParseInstruction, "parse_instruction",
                             guarded(self, ParseInstruction.Response, self._parse),
-                            callback_group=MutuallyExclusiveCallbackGroup())
+                            callback_group=MutuallyExclusiveCallbackGroup(), qos_profile=SERVICE_QOS)
         self.get_logger().info(f"instruction_parser ready: backend {self.cfg.backend}, "
                                f"{len(vocab.categories)} categories, {len(vocab.part_synonyms)} part names")
 

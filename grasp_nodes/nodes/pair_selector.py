@@ -16,7 +16,7 @@ from .. import conversions as cv
 from ..gripper import load_gripper
 from ..planning import Candidates, PairConfig, select_pair
 from ..status import GraspNodesError, Status
-from .common import ConfigError, declare, guarded, run
+from .common import SERVICE_QOS, ConfigError, declare, guarded, run
 
 
 @dataclass(frozen=True)
@@ -53,7 +53,7 @@ class PairSelector(Node):
             raise ConfigError(f"cannot load gripper: {e}") from None
         self.create_service(SelectGraspPair, "select_grasp_pair",
                             guarded(self, SelectGraspPair.Response, self._select),
-                            callback_group=MutuallyExclusiveCallbackGroup())
+                            callback_group=MutuallyExclusiveCallbackGroup(), qos_profile=SERVICE_QOS)
         self.get_logger().info(f"pair_selector ready: gripper {self.gripper.name}, "
                                f"margin {self.cfg.pair.collision_margin_m} m")
 

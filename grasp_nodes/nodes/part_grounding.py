@@ -24,7 +24,7 @@ from sensor_msgs.msg import CameraInfo, Image
 from .. import conversions as cv
 from ..cellconfig import CameraConfig
 from ..status import GraspNodesError, Status
-from .common import LATCHED_QOS, SENSOR_QOS, ConfigError, declare, guarded, run
+from .common import LATCHED_QOS, SENSOR_QOS, SERVICE_QOS, ConfigError, declare, guarded, run
 
 
 @dataclass(frozen=True)
@@ -154,7 +154,7 @@ class PartGrounding(Node):
         self.create_subscription(TransformStamped, topics["extrinsic"], self._on_extrinsic, LATCHED_QOS,
                                  callback_group=sensors)
         self.create_service(GroundParts, "ground_parts", guarded(self, GroundParts.Response, self._ground),
-                            callback_group=MutuallyExclusiveCallbackGroup())
+                            callback_group=MutuallyExclusiveCallbackGroup(), qos_profile=SERVICE_QOS)
         self.get_logger().info(
             f"part_grounding ready: checkpoint {self.grounder.predictor.path}, device {self.cfg.device}, "
             f"slop {self.cfg.sync_slop_s} s, queue {self.cfg.queue_size}, frames {self.cfg.base_frame} <- "

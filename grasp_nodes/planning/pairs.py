@@ -95,6 +95,14 @@ def cloud_contacts(cloud: np.ndarray, tree: cKDTree, gripper: GripperModel, T: n
     return CloudContacts(np.array(pts).reshape(-1, 3), np.array(nrm).reshape(-1, 3))
 
 
+def reachable_order(poses: np.ndarray) -> np.ndarray:
+    """Stable re-rank (indices) of one arm's candidates: grasps approaching upwards (from under
+    the object: Baxter cannot reach them over a table) go after the others; the generator's
+    order is kept within each group."""
+    P = np.asarray(poses, float).reshape(-1, 4, 4)
+    return np.argsort(P[:, 2, 2] > 0.3, kind="stable")
+
+
 def _ranked_subset(c: Candidates, keep: np.ndarray, limit: int) -> np.ndarray:
     idx = np.flatnonzero(keep)
     return idx[np.argsort(c.global_energy[idx])][:limit]

@@ -5,58 +5,20 @@ from __future__ import annotations
 import numpy as np
 import pytest
 import rclpy
-from grasp_msgs.msg import RegionSpec
-from grasp_msgs.srv import GroundParts
-from rosharness import InProcess, wait_for
-from sensor_msgs.msg import CameraInfo, Image
+from grounding_rig import CELL, Rig
+from rosharness import InProcess
 
 from grasp_nodes import conversions as cv
-from grasp_nodes.cellconfig import load_cell_config
-from grasp_nodes.nodes.common import SENSOR_QOS, ConfigError
+from grasp_nodes.nodes.common import ConfigError
 from grasp_nodes.nodes.part_grounding import PartGrounding
 from grasp_nodes.scenes import compose_scene, render_frame
 from grasp_nodes.status import Status
-
-CELL = load_cell_config()
-CAM_FRAME = "camera_color_optical_frame"
 
 
 @pytest.fixture(scope="module")
 def scene_frame():
     sc = compose_scene(4242, target="mug", n_objects=(3, 3), cell=CELL)
     return sc, render_frame(sc, CELL.camera, rng=np.random.default_rng(1))
-
-
-class Rig:
-    def __init__(self, domain_id):
-        self.g = InProcess(lambda ctx: PartGrounding(context=ctx), domain_id=domain_id)
-        self.node = self.g.nodes[0]
-        c = self.g.client
-        self.pub = {"color": c.create_publisher(Image, "camera/color/image_raw", SENSOR_QOS),
-                    "depth": c.create_publisher(Image, "camera/aligned_depth_to_color/image_raw", SENSOR_QOS),
-                    "info": c.create_publisher(CameraInfo, "camera/color/camera_info", SENSOR_QOS)}
-
-    def publish(self, color, depth, stamp_ns=None, info_size=None):
-        st = stamp_ns if stamp_ns is not None else self.g.client.get_clock().now().nanoseconds
-        cam = CELL.camera
-        if info_size is not None:
-            from dataclasses import replace
-            cam = replace(cam, width=info_size[0], height=info_size[1])
-        msgs = {"color": cv.numpy_to_image(color, "rgb8", CAM_FRAME, st),
-                "depth": cv.numpy_to_image(depth.astype(np.float32), "32FC1", CAM_FRAME, st),
-                "info": cv.intrinsics_to_camera_info(cam, CAM_FRAME, st)}
-
-        def arrived():      # sensor QoS is best effort: publish until the node has the frame
-            for k, m in msgs.items():
-                self.pub[k].publish(m)
-            f = self.node.sync.get()
-            return f is not None and f[0] == st
-        wait_for(arrived, timeout=15.0, period=0.1, what="the synchronised frame")
-        return st
-
-    def call(self, obj, regions=(), **kw):
-        req = GroundParts.Request(object=obj, regions=[RegionSpec(part=p, split=s) for p, s in regions], **kw)
-        return self.g.call(GroundParts, "ground_parts", req, timeout=60.0)
 
 
 @pytest.fixture(scope="module")

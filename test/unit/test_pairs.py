@@ -92,3 +92,16 @@ def test_bad_input(gripper):
     assert e.value.status == Status.NO_GRASP
     with pytest.raises(ValueError):
         Candidates(np.zeros((2, 4, 4)), np.zeros(1), np.zeros(2), np.zeros(2))
+
+
+def test_reachable_order_puts_upward_approaches_last_and_keeps_rank():
+    from grasp_nodes.planning.pairs import reachable_order
+    down = top_grasp(0.0)                      # approach -z (from above)
+    up = down.copy()
+    up[:3, :3] = down[:3, :3] @ np.diag([1.0, -1.0, -1.0])   # approach +z (from under the table)
+    side = np.eye(4)
+    side[:3, :3] = [[0, 0, 1], [0, 1, 0], [-1, 0, 0]]      # approach along +x
+    poses = np.stack([up, down, side, up, down])
+    assert up[2, 2] > 0.3 and down[2, 2] < 0 and abs(side[2, 2]) < 1e-9
+    assert reachable_order(poses).tolist() == [1, 2, 4, 0, 3]
+    assert reachable_order(np.zeros((0, 4, 4))).tolist() == []
