@@ -199,6 +199,17 @@ def part_contact_mask(poses, cloud, part_cloud, gripper, tol: float = 0.005) -> 
     return ok & (d_hi < tol) & (d_lo < tol)
 
 
+def ranked(cands: "Candidates", limit: int | None = None) -> np.ndarray:
+    """Indices of the candidates best first, as the generator node returns them: by the
+    on-generator discriminator's score when every candidate has one (energy order kept among
+    equal scores), else in energy order; at most ``limit`` (0/None: all)."""
+    order = np.arange(len(cands))
+    score = np.asarray(cands.disc_score, float)
+    if len(score) and np.all(np.isfinite(score)):
+        order = np.argsort(-score, kind="stable")
+    return order[:limit] if limit else order
+
+
 def _init_poses(cloud_n: torch.Tensor, B: int, gen: torch.Generator, sigma_t: float):
     R = random_rotations(B, gen)
     idx = torch.randint(0, len(cloud_n), (B,), generator=gen)

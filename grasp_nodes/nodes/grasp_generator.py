@@ -19,7 +19,7 @@ from rclpy.node import Node
 
 from .. import conversions as cv
 from ..diffusion.model import load_generator
-from ..diffusion.sampler import CloudError, generate
+from ..diffusion.sampler import CloudError, generate, ranked
 from ..paths import project_root
 from ..status import GraspNodesError, Status
 from .common import SERVICE_QOS, ConfigError, declare, guarded, run
@@ -96,14 +96,8 @@ class GraspGenerator(Node):
         if len(cands) == 0:
             raise GraspNodesError(Status.NO_GRASP, f"no grasp survived the energy filters "
                                                    f"({cands.n_sampled} sampled)")
-        order = np.arange(len(cands))
+        order = ranked(cands, int(request.num_returned))
         score = np.asarray(cands.disc_score, float)
-        if np.all(np.isfinite(score)):
-            order = np.argsort(-score, kind="stable")        # energy order kept among equal scores
-        else:
-            score = np.full(len(cands), np.nan)
-        if request.num_returned:
-            order = order[: request.num_returned]
         stamp = cv.stamp_to_ns(request.object_cloud.header.stamp)
         response.grasps = cv.arrays_to_grasps(cands.poses[order], cands.widths[order], cands.global_energy[order],
                                               cands.part_energy[order], np.nan_to_num(score[order], nan=0.0),

@@ -22,6 +22,7 @@ from visualization_msgs.msg import Marker, MarkerArray
 from .. import conversions as cv
 from ..gripper import load_gripper
 from ..planning.pairs import reachable_order
+from ..planning.single import screen_tiers
 from ..status import GraspNodesError, Status
 from .common import ARM_NAMES, LATCHED_QOS, SERVICE_QOS, ConfigError, declare, guarded, run
 
@@ -35,12 +36,16 @@ class PlannerConfig:
     seed: int
     gripper: str
     generate_retries: int
+    screen_single: bool = True
+    table_z: float = -0.18
 
     def validate(self) -> "PlannerConfig":
         if self.num_samples < 1 or self.num_returned < 1 or self.max_ik_attempts < 1:
             raise ConfigError("num_samples, num_returned and max_ik_attempts must be >= 1")
         if not 0 <= self.pregrasp_offset_m < 1 or not self.service_wait_s > 0:
             raise ConfigError("pregrasp_offset_m must be in [0, 1) and service_wait_s > 0")
+        if not np.isfinite(self.table_z):
+            raise ConfigError(f"table.height_m must be finite, got {self.table_z}")
         return self
 
 
@@ -77,6 +82,9 @@ class GraspPlanner(Node):
             gripper=declare(self, "gripper", "baxter_electric", "gripper model for the markers", read_only=True),
             generate_retries=declare(self, "generate_retries", 2, "new-seed retries when no grasp survives",
                                      int_range=(0, 10)),
+            screen_single=declare(self, "screen_single", True, "single-arm: try candidates that are "
+                                  "collision-free and force-closed on the object cloud first"),
+            table_z=declare(self, "table.height_m", -0.18, "table top (base z, m) for the single-arm screen"),
         ).validate()
         try:
             self.gripper = load_gripper(self.cfg.gripper)
@@ -217,6 +225,8 @@ class GraspPlanner(Node):
             if not cands:
                 last = GraspNodesError(Status.NO_GRASP, f"no grasp candidates for the {ARM_NAMES[arm]} arm")
                 continue
+            if self.cfg.screen_single:
+                cands = stage("screen", lambda: self._screen(cands, ground))
             for g in cands[: self.cfg.max_ik_attempts]:
                 g.arm = arm
                 res = self._ik([g], dl, stage)
@@ -226,6 +236,15 @@ class GraspPlanner(Node):
                     raise GraspNodesError(Status(res.status), f"ik: {res.message}")
                 last = GraspNodesError(Status.NO_IK, f"ik: {res.message}")
         raise last or GraspNodesError(Status.NO_GRASP, "no candidates")
+
+    def _screen(self, cands: list, ground) -> list:
+        """Candidates re-ordered by the single-arm screen's tiers (planning.single)."""
+        cloud = cv.cloud_to_numpy(ground.object_cloud)
+        if len(cloud) < 10:
+            return cands
+        poses = np.stack([cv.pose_to_matrix(g.pose.pose) for g in cands])
+        tiers = screen_tiers(poses, [g.width for g in cands], cloud, self.gripper, self.cfg.table_z)
+        return [cands[i] for i in reachable_order(poses, tiers)]
 
     def _plan_dual(self, ground, dl, stage):
         # the region further to +y (the robot's left) goes to the left arm

@@ -21,11 +21,20 @@ of the squeeze and the end of the hold. The trial is deterministic for a given s
 MuJoCo resolves a start pose that penetrates the object or table by pushing (it does not
 refuse it): ``start_penetration_m`` reports the depth, and the analytic FCL check is the
 judge of collision (CFR).
+
+Dual-arm trial (:class:`DualTrialModel`, :func:`run_dual_trial`): the same scene with two
+hands (every name suffixed ``_0`` / ``_1``, one XML generator for both; one hand keeps the
+unsuffixed names). Both hands are placed, close together, squeeze (no finger of either hand on
+the object: ``no_contact``), lift together, and are shaken as a rigid pair: the same three
+translations, then one rotation of both targets about the midpoint of the two grasp centres.
+Success = lifted, both fingers of EACH hand on the object (else ``one_finger``), and COM drift
+in hand 0's frame under ``drift_tol``. Hands do not collide with each other.
 """
 from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
+from typing import ClassVar
 
 import mujoco
 import numpy as np
@@ -36,7 +45,8 @@ from ..grasping.collision import check_pose
 from ..grasping.mesh import mesh_from_object
 
 __all__ = ["TrialConfig", "TrialResult", "TrialModel", "build_trial_model", "run_trial",
-           "run_trials", "REASONS"]
+           "run_trials", "DualTrialResult", "DualTrialModel", "build_dual_trial_model",
+           "run_dual_trial", "build_mjcf", "REASONS"]
 
 #: Outcome codes (stable: stored as int8 in datasets).
 REASONS = ("ok", "no_contact", "one_finger", "dropped", "slipped", "unstable", "not_simulated")
@@ -87,6 +97,21 @@ class TrialResult:
         return REASONS.index(self.reason)
 
 
+@dataclass(frozen=True)
+class DualTrialResult:
+    """Outcome of a two-hand trial (hand a = ``hand_0``, hand b = ``hand_1``)."""
+
+    success: bool
+    reason: str              # one of REASONS; "one_finger" when any hand lacks a finger contact
+    both_contact_a: bool     # both fingers of hand a on the object at the end
+    both_contact_b: bool
+    drift_m: float           # object COM drift in hand a's frame, m (inf when dropped)
+    lift_m: float = 0.0
+    start_penetration_m: float = 0.0   # deepest contact of either gripper at the start
+
+    @property
+    def reason_code(self) -> int:
+        return REASONS.index(self.reason)
 
 
 def _fmt(a) -> str:
@@ -135,16 +160,22 @@ def _mass_props(obj):
     return mass, com, I
 
 
-def build_mjcf(obj, gripper: GripperModel, cfg: TrialConfig) -> str:
-    """The MJCF text of the trial scene (see the module docstring)."""
-    pieces = _valid_pieces(obj)
-    mass, com, I = _mass_props(obj)
-    g = gripper
+def _hand_suffixes(n_hands: int) -> tuple[str, ...]:
+    """Name suffixes of the hands: ``("",)`` for one hand, ``("_0", "_1", ...)`` for several."""
+    if isinstance(n_hands, bool) or not isinstance(n_hands, (int, np.integer)) \
+            or not 1 <= n_hands <= 2:
+        raise ValueError(f"n_hands must be 1 or 2, got {n_hands!r}")
+    return ("",) if n_hands == 1 else tuple(f"_{k}" for k in range(n_hands))
+
+
+def _hand_xml(g: GripperModel, cfg: TrialConfig, suffix: str = "") -> tuple[str, str, str]:
+    """MJCF fragments ``(bodies, weld, actuators)`` of one floating hand.
+
+    Every name (``hand``, ``hand_target``, ``hand_free``, ``palm``, ``finger_pos``,
+    ``pad_pos``, ``link_pos``, ``act_pos``, ... ) gets ``suffix`` appended.
+    """
+    x = suffix
     mu = g.friction
-    assets = "\n".join(f'    <mesh name="piece{i}" vertex="{_fmt(p)}"/>' for i, p in enumerate(pieces))
-    obj_geoms = "\n".join(
-        f'      <geom name="obj{i}" type="mesh" mesh="piece{i}" contype="1" conaffinity="3" '
-        f'friction="{mu} 0.005 0.0001" group="1"/>' for i in range(len(pieces)))
     pe = np.array([g.pad_thickness, g.pad_width, g.pad_length]) / 2
     z0, z1 = -g.approach_depth, g.finger_tip_z
     fe = np.array([g.finger_thickness, g.finger_width, z1 - z0]) / 2
@@ -158,22 +189,49 @@ def build_mjcf(obj, gripper: GripperModel, cfg: TrialConfig) -> str:
     fingers = []
     for name, s in (("pos", 1.0), ("neg", -1.0)):
         fingers.append(f"""
-      <body name="finger_{name}" gravcomp="1">
-        <joint name="finger_{name}" type="slide" axis="{s} 0 0" range="0 {g.finger_stroke:.9g}"
+      <body name="finger_{name}{x}" gravcomp="1">
+        <joint name="finger_{name}{x}" type="slide" axis="{s} 0 0" range="0 {g.finger_stroke:.9g}"
                damping="{2 * math.sqrt(kp * fm):.6g}" armature="0.01"/>
         <inertial pos="{s * pad_x:.9g} 0 0" mass="{fm:.6g}" diaginertia="{finger_inertia}"/>
-        <geom name="pad_{name}" type="box" size="{_fmt(pe)}" pos="{s * pad_x:.9g} 0 0"
+        <geom name="pad_{name}{x}" type="box" size="{_fmt(pe)}" pos="{s * pad_x:.9g} 0 0"
               contype="2" conaffinity="1" condim="4" friction="{mu} {cfg.torsional_friction} 0.0001"
               solref="{sr}" solimp="{si}" priority="1"/>
-        <geom name="link_{name}" type="box" size="{_fmt(fe)}" pos="{s * link_x:.9g} 0 {(z0 + z1) / 2:.9g}"
+        <geom name="link_{name}{x}" type="box" size="{_fmt(fe)}" pos="{s * link_x:.9g} 0 {(z0 + z1) / 2:.9g}"
               contype="2" conaffinity="1" friction="{mu} 0.005 0.0001" solref="{sr}" solimp="{si}"/>
       </body>""")
-    table = (f'    <geom name="table" type="plane" size="1 1 0.01" contype="1" conaffinity="1" '
-             f'friction="0.8 0.005 0.0001"/>' if cfg.table else "")
     palm_e = np.array(g.palm_extents) / 2
     hm = g.hand_mass
     hand_I = _fmt(hm / 12 * np.array([palm_e[1] ** 2 + palm_e[2] ** 2, palm_e[0] ** 2 + palm_e[2] ** 2,
                                       palm_e[0] ** 2 + palm_e[1] ** 2]) * 4)
+    bodies = f"""    <body name="hand_target{x}" mocap="true" pos="0 0 0.5"/>
+    <body name="hand{x}" pos="0 0 0.5" gravcomp="1">
+      <freejoint name="hand_free{x}"/>
+      <inertial pos="0 0 {g.palm_center_z:.9g}" mass="{hm:.6g}" diaginertia="{hand_I}"/>
+      <geom name="palm{x}" type="box" size="{_fmt(palm_e)}" pos="0 0 {g.palm_center_z:.9g}"
+            contype="2" conaffinity="1" friction="{mu} 0.005 0.0001"/>
+{"".join(fingers)}
+    </body>"""
+    weld = f'    <weld body1="hand_target{x}" body2="hand{x}" solref="{_fmt(cfg.weld_solref)}"/>'
+    acts = "\n".join(
+        f'    <position name="act_{name}{x}" joint="finger_{name}{x}" kp="{kp:.6g}" '
+        f'ctrlrange="{-cfg.close_overshoot} {g.finger_stroke:.9g}"\n'
+        f'              forcerange="{-g.grip_force} {g.grip_force}"/>' for name in ("pos", "neg"))
+    return bodies, weld, acts
+
+
+def build_mjcf(obj, gripper: GripperModel, cfg: TrialConfig, n_hands: int = 1) -> str:
+    """The MJCF text of the trial scene (see the module docstring) with 1 or 2 hands."""
+    hands = [_hand_xml(gripper, cfg, x) for x in _hand_suffixes(n_hands)]
+    pieces = _valid_pieces(obj)
+    mass, com, I = _mass_props(obj)
+    mu = gripper.friction
+    assets = "\n".join(f'    <mesh name="piece{i}" vertex="{_fmt(p)}"/>' for i, p in enumerate(pieces))
+    obj_geoms = "\n".join(
+        f'      <geom name="obj{i}" type="mesh" mesh="piece{i}" contype="1" conaffinity="3" '
+        f'friction="{mu} 0.005 0.0001" group="1"/>' for i in range(len(pieces)))
+    table = (f'    <geom name="table" type="plane" size="1 1 0.01" contype="1" conaffinity="1" '
+             f'friction="0.8 0.005 0.0001"/>' if cfg.table else "")
+    bodies, welds, acts = ("\n".join(h[k] for h in hands) for k in range(3))
     return f"""<mujoco model="lift_shake_trial">
   <compiler angle="radian" inertiafromgeom="false" autolimits="true"/>
   <option timestep="{cfg.timestep}" cone="elliptic" impratio="10" integrator="implicitfast"
@@ -190,23 +248,13 @@ def build_mjcf(obj, gripper: GripperModel, cfg: TrialConfig) -> str:
                 fullinertia="{_fmt([I[0, 0], I[1, 1], I[2, 2], I[0, 1], I[0, 2], I[1, 2]])}"/>
 {obj_geoms}
     </body>
-    <body name="hand_target" mocap="true" pos="0 0 0.5"/>
-    <body name="hand" pos="0 0 0.5" gravcomp="1">
-      <freejoint name="hand_free"/>
-      <inertial pos="0 0 {g.palm_center_z:.9g}" mass="{hm:.6g}" diaginertia="{hand_I}"/>
-      <geom name="palm" type="box" size="{_fmt(palm_e)}" pos="0 0 {g.palm_center_z:.9g}"
-            contype="2" conaffinity="1" friction="{mu} 0.005 0.0001"/>
-{"".join(fingers)}
-    </body>
+{bodies}
   </worldbody>
   <equality>
-    <weld body1="hand_target" body2="hand" solref="{_fmt(cfg.weld_solref)}"/>
+{welds}
   </equality>
   <actuator>
-    <position name="act_pos" joint="finger_pos" kp="{kp:.6g}" ctrlrange="{-cfg.close_overshoot} {g.finger_stroke:.9g}"
-              forcerange="{-g.grip_force} {g.grip_force}"/>
-    <position name="act_neg" joint="finger_neg" kp="{kp:.6g}" ctrlrange="{-cfg.close_overshoot} {g.finger_stroke:.9g}"
-              forcerange="{-g.grip_force} {g.grip_force}"/>
+{acts}
   </actuator>
 </mujoco>
 """
@@ -224,44 +272,81 @@ def _axis_angle_mat(axis, angle) -> np.ndarray:
     return np.eye(3) + math.sin(angle) * K + (1 - math.cos(angle)) * K @ K
 
 
+def _steps(duration: float, dt: float) -> int:
+    return max(1, int(round(duration / dt)))
+
+
+def _smooth(s: float) -> float:
+    """Smoothstep 0 -> 1 (zero velocity at both ends): the lift profile."""
+    return 3 * s * s - 2 * s ** 3
+
+
+@dataclass(frozen=True)
+class _HandIds:
+    """Indices of one hand (names with the given suffix) in a compiled trial scene."""
+
+    body: int
+    mocap: int
+    q_free: int
+    q_fingers: tuple[int, int]                       # (finger_pos, finger_neg) qpos addresses
+    bodies: frozenset                                # hand + finger bodies
+    finger_geoms: tuple[frozenset, frozenset]        # geoms of (finger_pos, finger_neg)
+
+    @classmethod
+    def find(cls, m: mujoco.MjModel, suffix: str) -> "_HandIds":
+        bid = lambda n: mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_BODY, n + suffix)  # noqa: E731
+        jid = lambda n: mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_JOINT, n + suffix)  # noqa: E731
+        fb = (bid("finger_pos"), bid("finger_neg"))
+        return cls(body=bid("hand"), mocap=int(m.body_mocapid[bid("hand_target")]),
+                   q_free=int(m.jnt_qposadr[jid("hand_free")]),
+                   q_fingers=(int(m.jnt_qposadr[jid("finger_pos")]),
+                              int(m.jnt_qposadr[jid("finger_neg")])),
+                   bodies=frozenset((bid("hand"),) + fb),
+                   finger_geoms=tuple(frozenset(g for g in range(m.ngeom) if m.geom_bodyid[g] == b)
+                                      for b in fb))
+
+
 @dataclass
-class TrialModel:
-    """A compiled scene for one object and gripper plus scratch data (reuse for many trials)."""
+class _TrialScene:
+    """A compiled scene (object + ``n_hands`` hands) plus scratch data; the shared trial code.
+
+    One trial: place every hand at its pose (fingers open), settle, close all together,
+    squeeze, lift all mocap targets, shake them rigidly (three translations, then one rotation
+    about the midpoint of the grasp centres), hold. See :class:`TrialModel`,
+    :class:`DualTrialModel`.
+    """
 
     model: mujoco.MjModel
     data: mujoco.MjData
     gripper: GripperModel
     cfg: TrialConfig
     xml: str = field(repr=False)
+    n_hands: ClassVar[int] = 1
 
     def __post_init__(self):
         m = self.model
-        bid = lambda n: mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_BODY, n)
-        jid = lambda n: mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_JOINT, n)
-        self.b_obj, self.b_hand = bid("object"), bid("hand")
-        self.mocap_id = m.body_mocapid[bid("hand_target")]
-        self.q_obj = m.jnt_qposadr[jid("object_free")]
-        self.q_hand = m.jnt_qposadr[jid("hand_free")]
-        self.q_fpos = m.jnt_qposadr[jid("finger_pos")]
-        self.q_fneg = m.jnt_qposadr[jid("finger_neg")]
-        self.hand_bodies = {self.b_hand, bid("finger_pos"), bid("finger_neg")}
+        self.b_obj = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_BODY, "object")
+        self.q_obj = m.jnt_qposadr[mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_JOINT, "object_free")]
         self.obj_geoms = {g for g in range(m.ngeom) if m.geom_bodyid[g] == self.b_obj}
-        self.finger_geoms = ({g for g in range(m.ngeom) if m.geom_bodyid[g] == bid("finger_pos")},
-                             {g for g in range(m.ngeom) if m.geom_bodyid[g] == bid("finger_neg")})
+        self.hands = [_HandIds.find(m, x) for x in _hand_suffixes(self.n_hands)]
+        self._gripper_bodies = frozenset().union(*(h.bodies for h in self.hands))
+        self._pen0 = 0.0
 
     # ---------------------------------------------------------------------------------
-    def finger_contacts(self) -> tuple[bool, bool]:
+    def hand_contacts(self) -> list[tuple[bool, bool]]:
+        """Per hand, whether its (positive, negative) finger touches the object."""
         d = self.data
-        touch = [False, False]
+        touch = [[False, False] for _ in self.hands]
         for i in range(d.ncon):
             c = d.contact[i]
             a, b = int(c.geom1), int(c.geom2)
             if a in self.obj_geoms or b in self.obj_geoms:
                 other = b if a in self.obj_geoms else a
-                for k in (0, 1):
-                    if other in self.finger_geoms[k]:
-                        touch[k] = True
-        return touch[0], touch[1]
+                for h, t in zip(self.hands, touch):
+                    for k in (0, 1):
+                        if other in h.finger_geoms[k]:
+                            t[k] = True
+        return [(t[0], t[1]) for t in touch]
 
     def gripper_penetration(self) -> float:
         """Deepest penetration (m, >= 0) of any gripper geom into the object or the table."""
@@ -269,135 +354,190 @@ class TrialModel:
         deepest = 0.0
         for i in range(d.ncon):
             c = d.contact[i]
-            if self.model.geom_bodyid[c.geom1] in self.hand_bodies or \
-                    self.model.geom_bodyid[c.geom2] in self.hand_bodies:
+            if self.model.geom_bodyid[c.geom1] in self._gripper_bodies or \
+                    self.model.geom_bodyid[c.geom2] in self._gripper_bodies:
                 deepest = max(deepest, -float(c.dist))
         return deepest
 
-    def object_in_hand(self) -> np.ndarray:
-        """Object COM in the hand frame."""
+    def object_in_hand(self, hand: int = 0) -> np.ndarray:
+        """Object COM in the frame of hand ``hand``."""
         d = self.data
-        p = d.xipos[self.b_obj]
-        return d.xmat[self.b_hand].reshape(3, 3).T @ (p - d.xpos[self.b_hand])
+        b = self.hands[hand].body
+        return d.xmat[b].reshape(3, 3).T @ (d.xipos[self.b_obj] - d.xpos[b])
 
-    def run(self, T_obj_grasp, seed: int = 0) -> TrialResult:
-        T = check_pose(T_obj_grasp, "T_obj_grasp")
+    # ---------------------------------------------------------------------------------
+    def _simulate(self, poses, seed: int):
+        """Run one trial with hand k at ``poses[k]``.
+
+        Returns ``(reason, touches, drift, lift)``: touches per hand at the end.
+        """
         m, d, g, cfg = self.model, self.data, self.gripper, self.cfg
+        none = [(False, False)] * len(self.hands)
         rng = np.random.default_rng(seed)
         signs = rng.choice([-1.0, 1.0], size=4)
         rot_axis = rng.normal(size=3)
         rot_axis[2] = 0.0
         rot_axis /= max(np.linalg.norm(rot_axis), 1e-9)
         mujoco.mj_resetData(m, d)
-        R0, p0 = T[:3, :3].copy(), T[:3, 3].copy()
-        q0 = _mat2quat(R0)
+        Rs = [np.asarray(T, float)[:3, :3].copy() for T in poses]
+        P0 = np.array([np.asarray(T, float)[:3, 3] for T in poses])
+        qs = [_mat2quat(R) for R in Rs]
+        mocap = [h.mocap for h in self.hands]
         d.qpos[self.q_obj:self.q_obj + 7] = [0, 0, 0, 1, 0, 0, 0]
-        d.qpos[self.q_hand:self.q_hand + 3] = p0
-        d.qpos[self.q_hand + 3:self.q_hand + 7] = q0
-        d.qpos[self.q_fpos] = d.qpos[self.q_fneg] = g.finger_stroke
-        d.mocap_pos[self.mocap_id] = p0
-        d.mocap_quat[self.mocap_id] = q0
+        for h, p, q in zip(self.hands, P0, qs):
+            d.qpos[h.q_free:h.q_free + 3] = p
+            d.qpos[h.q_free + 3:h.q_free + 7] = q
+            d.qpos[list(h.q_fingers)] = g.finger_stroke
+            d.mocap_pos[h.mocap] = p
+            d.mocap_quat[h.mocap] = q
         d.ctrl[:] = g.finger_stroke
         mujoco.mj_forward(m, d)
         self._pen0 = self.gripper_penetration()
         obj_z0 = float(d.xipos[self.b_obj][2])
         dt = cfg.timestep
 
-        def steps(duration):
-            return max(1, int(round(duration / dt)))
-
         # settle, then close: the command ramps past fully closed at close_speed
-        mujoco.mj_step(m, d, steps(cfg.settle_time))
-        n_close = steps((g.finger_stroke + cfg.close_overshoot) / cfg.close_speed)
+        mujoco.mj_step(m, d, _steps(cfg.settle_time, dt))
+        travel = g.finger_stroke + cfg.close_overshoot
+        n_close = _steps(travel / cfg.close_speed, dt)
         for i in range(n_close):
-            d.ctrl[:] = g.finger_stroke - (g.finger_stroke + cfg.close_overshoot) * (i + 1) / n_close
+            d.ctrl[:] = g.finger_stroke - travel * (i + 1) / n_close
             mujoco.mj_step(m, d)
-        mujoco.mj_step(m, d, steps(cfg.squeeze_time))
+        mujoco.mj_step(m, d, _steps(cfg.squeeze_time, dt))
         if not np.all(np.isfinite(d.qpos)):
-            return TrialResult(False, False, math.inf, "unstable", 0.0, self._pen0)
-        t0, t1 = self.finger_contacts()
-        if not (t0 or t1):
-            return TrialResult(False, False, math.inf, "no_contact", 0.0, self._pen0)
-        x_ref = self.object_in_hand()
+            return "unstable", none, math.inf, 0.0
+        if not any(any(t) for t in self.hand_contacts()):
+            return "no_contact", none, math.inf, 0.0
+        x_ref = self.object_in_hand(0)
 
-        # motion of the mocap target: lift, shake (x, y, z, rotation), hold
-        n_lift = steps(cfg.lift_time)
+        # motion of the mocap targets: lift, shake (x, y, z, rotation), hold
+        n_lift = _steps(cfg.lift_time, dt)
         for i in range(n_lift):
-            s = (i + 1) / n_lift
-            d.mocap_pos[self.mocap_id] = p0 + [0, 0, cfg.lift_height * (3 * s * s - 2 * s ** 3)]
+            d.mocap_pos[mocap] = P0 + [0, 0, cfg.lift_height * _smooth((i + 1) / n_lift)]
             mujoco.mj_step(m, d)
-        top = p0 + [0, 0, cfg.lift_height]
-        n_sh = steps(cfg.shake_period)
+        top = P0 + [0, 0, cfg.lift_height]
+        n_sh = _steps(cfg.shake_period, dt)
         for k in range(3):
             e = np.zeros(3)
             e[k] = signs[k] * cfg.shake_amp
             for i in range(n_sh):
                 s = (i + 1) / n_sh
-                d.mocap_pos[self.mocap_id] = top + e * (1 - math.cos(2 * math.pi * s)) / 2
+                d.mocap_pos[mocap] = top + e * (1 - math.cos(2 * math.pi * s)) / 2
                 mujoco.mj_step(m, d)
             if self._dropped(obj_z0):
-                return self._result(x_ref, obj_z0, "dropped")
+                return self._outcome(x_ref, obj_z0, "dropped")
+        # rotate the hands rigidly about the midpoint of the grasp centres (one hand: about its
+        # grasp centre), so the object is shaken, not swung
+        mid = top.mean(axis=0)
         for i in range(n_sh):
             s = (i + 1) / n_sh
-            ang = signs[3] * cfg.shake_rot_amp * math.sin(2 * math.pi * s)
-            Rk = _axis_angle_mat(rot_axis, ang)
-            d.mocap_quat[self.mocap_id] = _mat2quat(Rk @ R0)
-            # rotate about the grasp centre so the object is shaken, not swung
-            d.mocap_pos[self.mocap_id] = top
+            Rk = _axis_angle_mat(rot_axis, signs[3] * cfg.shake_rot_amp * math.sin(2 * math.pi * s))
+            for h, p, R in zip(self.hands, top, Rs):
+                d.mocap_quat[h.mocap] = _mat2quat(Rk @ R)
+                d.mocap_pos[h.mocap] = mid + Rk @ (p - mid)
             mujoco.mj_step(m, d)
-        d.mocap_quat[self.mocap_id] = q0
-        mujoco.mj_step(m, d, steps(cfg.hold_time))
-        return self._result(x_ref, obj_z0, None)
+        for h, p, q in zip(self.hands, top, qs):
+            d.mocap_quat[h.mocap] = q
+            d.mocap_pos[h.mocap] = p
+        mujoco.mj_step(m, d, _steps(cfg.hold_time, dt))
+        return self._outcome(x_ref, obj_z0, None)
 
     def _dropped(self, z0) -> bool:
-        t = self.finger_contacts()
-        return not (t[0] or t[1]) and self.data.xipos[self.b_obj][2] - z0 < self.cfg.lift_height / 2
+        touching = any(any(t) for t in self.hand_contacts())
+        return not touching and self.data.xipos[self.b_obj][2] - z0 < self.cfg.lift_height / 2
 
-    def _result(self, x_ref, z0, reason) -> TrialResult:
+    def _outcome(self, x_ref, z0, reason):
+        """Classify the end state: ``(reason, touches, drift, lift)`` (see :data:`REASONS`)."""
         d = self.data
         if not np.all(np.isfinite(d.qpos)):
-            return TrialResult(False, False, math.inf, "unstable", 0.0, self._pen0)
-        t0, t1 = self.finger_contacts()
-        both = t0 and t1
+            return "unstable", [(False, False)] * len(self.hands), math.inf, 0.0
+        touches = self.hand_contacts()
+        touching = any(any(t) for t in touches)
         lift = float(d.xipos[self.b_obj][2] - z0)
-        drift = float(np.linalg.norm(self.object_in_hand() - x_ref))
+        drift = float(np.linalg.norm(self.object_in_hand(0) - x_ref))
         if reason is None:
-            if not (t0 or t1) or lift < self.cfg.lift_height / 2:
+            if not touching or lift < self.cfg.lift_height / 2:
                 reason = "dropped"
-            elif not both:
+            elif not all(all(t) for t in touches):
                 reason = "one_finger"
             elif drift >= self.cfg.drift_tol:
                 reason = "slipped"
             else:
                 reason = "ok"
-        if reason == "dropped":
-            drift = math.inf if not (t0 or t1) else drift
-        return TrialResult(reason == "ok", both, drift, reason, lift, self._pen0)
+        if reason == "dropped" and not touching:
+            drift = math.inf
+        return reason, touches, drift, lift
 
 
-def build_trial_model(obj, gripper: GripperModel, cfg: TrialConfig | None = None) -> TrialModel:
-    """Validate the object (mesh, convex pieces, mass properties) and compile the scene."""
+@dataclass
+class TrialModel(_TrialScene):
+    """A compiled scene for one object and one hand plus scratch data (reuse for many trials)."""
+
+    def __post_init__(self):
+        super().__post_init__()
+        h = self.hands[0]
+        self.b_hand, self.mocap_id, self.q_hand = h.body, h.mocap, h.q_free
+        self.q_fpos, self.q_fneg = h.q_fingers
+        self.hand_bodies = set(h.bodies)
+        self.finger_geoms = tuple(set(f) for f in h.finger_geoms)
+
+    def finger_contacts(self) -> tuple[bool, bool]:
+        return self.hand_contacts()[0]
+
+    def run(self, T_obj_grasp, seed: int = 0) -> TrialResult:
+        T = check_pose(T_obj_grasp, "T_obj_grasp")
+        reason, touches, drift, lift = self._simulate([T], seed)
+        return TrialResult(reason == "ok", all(touches[0]), drift, reason, lift, self._pen0)
+
+
+@dataclass
+class DualTrialModel(_TrialScene):
+    """A compiled scene for one object and two hands (``hand_0``, ``hand_1``); reusable."""
+
+    n_hands: ClassVar[int] = 2
+
+    def run(self, T_obj_grasp_a, T_obj_grasp_b, seed: int = 0) -> DualTrialResult:
+        Ta = check_pose(T_obj_grasp_a, "T_obj_grasp_a")
+        Tb = check_pose(T_obj_grasp_b, "T_obj_grasp_b")
+        reason, touches, drift, lift = self._simulate([Ta, Tb], seed)
+        return DualTrialResult(reason == "ok", reason, all(touches[0]), all(touches[1]), drift,
+                               lift, self._pen0)
+
+
+def _compile(obj, gripper: GripperModel, cfg: TrialConfig | None, cls):
+    """Validate the object (mesh, convex pieces, mass properties) and compile ``cls``'s scene."""
     cfg = (cfg or TrialConfig()).validate()
     gripper.validate()
     mesh_from_object(obj)           # degenerate / non-watertight meshes are refused here too
-    xml = build_mjcf(obj, gripper, cfg)
+    xml = build_mjcf(obj, gripper, cfg, cls.n_hands)
     try:
         model = mujoco.MjModel.from_xml_string(xml)
     except ValueError as e:
         raise ValueError(f"MuJoCo could not compile the trial scene: {e}") from e
-    return TrialModel(model, mujoco.MjData(model), gripper, cfg, xml)
+    return cls(model, mujoco.MjData(model), gripper, cfg, xml)
+
+
+def build_trial_model(obj, gripper: GripperModel, cfg: TrialConfig | None = None) -> TrialModel:
+    """Validate the object (mesh, convex pieces, mass properties) and compile the scene."""
+    return _compile(obj, gripper, cfg, TrialModel)
+
+
+def build_dual_trial_model(obj, gripper: GripperModel,
+                           cfg: TrialConfig | None = None) -> DualTrialModel:
+    """Like :func:`build_trial_model`, with two hands (``hand_0``, ``hand_1``)."""
+    return _compile(obj, gripper, cfg, DualTrialModel)
 
 
 _MODELS: dict = {}
 
 
-def _cached_model(obj, gripper, cfg) -> TrialModel:
-    key = (id(obj), gripper, cfg)
+def _cached_model(obj, gripper, cfg, cls=TrialModel):
+    key = (id(obj), gripper, cfg, cls)
     tm = _MODELS.get(key)
     if tm is None or tm[0] is not obj:
         if len(_MODELS) > 8:
             _MODELS.clear()
-        tm = (obj, build_trial_model(obj, gripper, cfg))
+        tm = (obj, _compile(obj, gripper, cfg, cls))
         _MODELS[key] = tm
     return tm[1]
 
@@ -419,3 +559,12 @@ def run_trials(obj, T_obj_grasp, gripper: GripperModel, seed: int = 0,
         check_pose(T, "T_obj_grasp")
     tm = _cached_model(obj, gripper, cfg or TrialConfig())
     return [tm.run(T, seed + i) for i, T in enumerate(Ts)]
+
+
+def run_dual_trial(obj, T_obj_grasp_a, T_obj_grasp_b, gripper: GripperModel, seed: int = 0,
+                   cfg: TrialConfig | None = None) -> DualTrialResult:
+    """One two-hand lift-and-shake trial; the compiled scene is cached like :func:`run_trial`."""
+    check_pose(T_obj_grasp_a, "T_obj_grasp_a")
+    check_pose(T_obj_grasp_b, "T_obj_grasp_b")
+    return _cached_model(obj, gripper, cfg or TrialConfig(), DualTrialModel).run(
+        T_obj_grasp_a, T_obj_grasp_b, seed)

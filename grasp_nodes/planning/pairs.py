@@ -1,6 +1,7 @@
 """Dual-arm pair selection (UniDiffGrasp's cooperative filter), on the observed object cloud.
 
-1. drop candidates above the global / part energy thresholds;
+1. drop candidates above the global / part energy thresholds, and those whose open gripper
+   has a cloud point inside its palm, fingers or pads (object collision on the cloud);
 2. prune the Cartesian product by inter-gripper collision (FCL boxes of the real gripper
    geometry, with a safety margin);
 3. keep pairs whose four finger contacts (closing each gripper on the cloud, normals from local
@@ -47,6 +48,7 @@ class PairConfig:
     friction: float = 0.8
     min_spacing_m: float = 0.0
     max_pairs: int = 4096          # the product is cut to the best-ranked candidates beyond this
+    object_collision: bool = True  # drop candidates whose open gripper meets the object cloud
 
     def validate(self) -> "PairConfig":
         if not self.collision_margin_m >= 0 or not self.friction > 0 or self.max_pairs < 1:
@@ -64,6 +66,7 @@ class PairResult:
     rejected_energy: int
     rejected_collision: int
     rejected_force_closure: int
+    rejected_object_collision: int = 0    # candidates (not pairs) whose open gripper meets the cloud
 
 
 @dataclass(frozen=True)
@@ -74,7 +77,8 @@ class CloudContacts:
 
 def cloud_contacts(cloud: np.ndarray, tree: cKDTree, gripper: GripperModel, T: np.ndarray, width: float,
                    k_normal: int = 16) -> CloudContacts:
-    """Where each finger meets the cloud when closing from ``width``; normals by local PCA."""
+    """Where each finger meets the cloud when closing from ``width``: the outermost points in
+    the pad's slab, the one nearest the pad centre; normals by local PCA."""
     Tinv = np.linalg.inv(T)
     P = cloud @ Tinv[:3, :3].T + Tinv[:3, 3]
     hy, hz = gripper.pad_width / 2, gripper.pad_length / 2
@@ -83,7 +87,12 @@ def cloud_contacts(cloud: np.ndarray, tree: cKDTree, gripper: GripperModel, T: n
     if slab.sum() >= 2:
         idx = np.flatnonzero(slab)
         for sign in (1.0, -1.0):
-            j = idx[np.argmax(sign * P[idx, 0])]
+            # the pad meets the outermost points first; of those (within 2 mm of the extreme),
+            # the one nearest the pad centre: an arbitrary point of a flat face can be an edge
+            # point whose PCA normal mixes two faces
+            x = sign * P[idx, 0]
+            near = idx[x >= x.max() - 2e-3]
+            j = near[np.argmin(P[near, 1] ** 2 + P[near, 2] ** 2)]
             p = cloud[j]
             _, nb = tree.query(p, k=min(k_normal, len(cloud)))
             Q = cloud[np.atleast_1d(nb)] - cloud[np.atleast_1d(nb)].mean(0)
@@ -95,12 +104,15 @@ def cloud_contacts(cloud: np.ndarray, tree: cKDTree, gripper: GripperModel, T: n
     return CloudContacts(np.array(pts).reshape(-1, 3), np.array(nrm).reshape(-1, 3))
 
 
-def reachable_order(poses: np.ndarray) -> np.ndarray:
-    """Stable re-rank (indices) of one arm's candidates: grasps approaching upwards (from under
-    the object: Baxter cannot reach them over a table) go after the others; the generator's
-    order is kept within each group."""
+def reachable_order(poses: np.ndarray, tiers=None) -> np.ndarray:
+    """Stable re-rank (indices) of one arm's candidates: by ``tiers`` (lower first, e.g. the
+    single-arm screen's) when given, then grasps approaching upwards (from under the object:
+    Baxter cannot reach them over a table) after the others; the generator's order is kept
+    within each group."""
     P = np.asarray(poses, float).reshape(-1, 4, 4)
-    return np.argsort(P[:, 2, 2] > 0.3, kind="stable")
+    up = P[:, 2, 2] > 0.3
+    t = np.zeros(len(P), int) if tiers is None else np.asarray(tiers, int)
+    return np.lexsort((np.arange(len(P)), up, t))
 
 
 def _ranked_subset(c: Candidates, keep: np.ndarray, limit: int) -> np.ndarray:
@@ -126,6 +138,13 @@ def select_pair(left: Candidates, right: Candidates, cloud: np.ndarray, gripper:
     li = _ranked_subset(left, energy_ok(left), side)
     ri = _ranked_subset(right, energy_ok(right), side)
     rejected_energy = n_all - int(energy_ok(left).sum()) * int(energy_ok(right).sum())
+    rej_obj = 0
+    if cfg.object_collision:
+        from ..grasping.cloud_antipodal import cloud_collision_free
+        fl = cloud_collision_free(left.poses[li], gripper.max_width, cloud, gripper)
+        fr = cloud_collision_free(right.poses[ri], gripper.max_width, cloud, gripper)
+        rej_obj = int((~fl).sum() + (~fr).sum())
+        li, ri = li[fl], ri[fr]
     tree = cKDTree(cloud)
     center = cloud.mean(0)
     L = float(np.linalg.norm(cloud - center, axis=1).max()) or 1e-3
@@ -161,5 +180,6 @@ def select_pair(left: Candidates, right: Candidates, cloud: np.ndarray, gripper:
     if best is None:
         raise GraspNodesError(Status.NO_GRASP,
                               f"no cooperative pair: {n_all} pairs, energy rejected {rejected_energy}, "
-                              f"collision {rej_col}, force closure {rej_fc}")
-    return PairResult(best[0], best[1], best[2], best[3], considered, rejected_energy, rej_col, rej_fc)
+                              f"gripper-object collision {rej_obj} candidates, gripper-gripper collision "
+                              f"{rej_col}, force closure {rej_fc}")
+    return PairResult(best[0], best[1], best[2], best[3], considered, rejected_energy, rej_col, rej_fc, rej_obj)

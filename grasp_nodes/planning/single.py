@@ -1,0 +1,51 @@
+"""Single-arm screen on the observed cloud: the one-gripper half of the cooperative filter.
+
+A generated candidate passes when, on the object cloud the grounding returned,
+
+1. the gripper arriving fully open has no cloud point inside its palm, fingers or pads and
+   stays above the table (:func:`grasp_nodes.grasping.cloud_antipodal.cloud_collision_free`);
+2. its two finger contacts (closing on the cloud, PCA normals: :func:`cloud_contacts`) are in
+   force closure with friction cones and soft-finger torsion (Ferrari-Canny epsilon > 0).
+
+:func:`screen_tiers` grades each candidate: 0 passes both, 1 is collision-free only, 2 collides.
+The planner tries the candidates by tier (and, within a tier, reachable-first in the
+generator's order: :func:`grasp_nodes.planning.pairs.reachable_order`), so it still has the rest
+to fall back on. The two-contact force-closure test on a single-view cloud passes few
+candidates (thin handles give poor PCA normals), hence a tier rather than a filter. The
+screen's effect is measured by `grasp-nodes bench paper` (methods ``ours`` and
+``ours_noscreen`` on the same candidates; docs/paper_benchmark.md).
+"""
+from __future__ import annotations
+
+import numpy as np
+from scipy.spatial import cKDTree
+
+from ..grasping.cloud_antipodal import cloud_collision_free
+from ..grasping.quality import FC_EPS, contact_wrenches, epsilon_quality
+from ..gripper import GripperModel
+from .pairs import cloud_contacts
+
+__all__ = ["screen_tiers"]
+
+
+def screen_tiers(poses, widths, cloud, gripper: GripperModel, table_z: float | None = None,
+                 friction: float = 0.8) -> np.ndarray:
+    """(K,) int8 tier per candidate: 0 collision-free on the cloud and force-closed, 1
+    collision-free only, 2 in collision (or below the table)."""
+    P = np.asarray(poses, float).reshape(-1, 4, 4)
+    cloud = np.asarray(cloud, float)
+    if cloud.ndim != 2 or cloud.shape[1] != 3 or len(cloud) < 10 or not np.isfinite(cloud).all():
+        raise ValueError(f"object cloud must be finite (N,3) with N >= 10, got {cloud.shape}")
+    free = cloud_collision_free(P, gripper.max_width, cloud, gripper, table_z)
+    tiers = np.where(free, 1, 2).astype(np.int8)
+    tree = cKDTree(cloud)
+    center = cloud.mean(0)
+    L = float(np.linalg.norm(cloud - center, axis=1).max()) or 1e-3
+    gamma = 2.0 / 3.0 * friction * 4e-3        # torsional friction of a ~4 mm pad patch
+    w = np.broadcast_to(np.asarray(widths, float), (len(P),))
+    for i in np.flatnonzero(free):
+        c = cloud_contacts(cloud, tree, gripper, P[i], float(w[i]))
+        if len(c.points) == 2 and epsilon_quality(
+                contact_wrenches(c.points, c.normals, friction, center, L, 8, np.full(2, gamma))) > FC_EPS:
+            tiers[i] = 0
+    return tiers

@@ -1,0 +1,56 @@
+"""Single-arm screen on the observed cloud (planning.single) and the object-collision pruning
+of the pair selector: open gripper vs cloud points, two-contact force closure, tiers, order."""
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from grasp_nodes.grasping.cloud_antipodal import cloud_collision_free
+from grasp_nodes.gripper import load_gripper
+from grasp_nodes.planning import Candidates, PairConfig, select_pair
+from grasp_nodes.planning.pairs import reachable_order
+from grasp_nodes.planning.single import screen_tiers
+from grasp_nodes.status import GraspNodesError
+
+from geometry_fixtures import box_cloud, top_grasp  # noqa: E402
+
+G = load_gripper("baxter_electric")
+BOX = box_cloud(ext=(0.03, 0.30, 0.20), n=12000)       # a 3 cm wall, 20 cm tall: fits between the fingers
+
+
+def test_collision_free_straddle_and_palm_inside():
+    good = top_grasp(0.0, z=0.18)          # fingers straddle the 3 cm wall from above
+    sunk = top_grasp(0.0, z=0.08)          # the palm would sit inside the wall
+    across = top_grasp(0.0, z=0.18)
+    across[:3, :3] = across[:3, :3] @ np.array([[0, -1, 0], [1, 0, 0], [0, 0, 1]])  # close along y: fingers in the 30 cm wall
+    free = cloud_collision_free(np.stack([good, sunk, across]), G.max_width, BOX, G)
+    assert free.tolist() == [True, False, False]
+    # the table: a grasp reaching below z = 0.17 is refused with table_z there
+    assert cloud_collision_free(good[None], G.max_width, BOX, G, table_z=0.17).tolist() == [False]
+    assert cloud_collision_free(np.zeros((0, 4, 4)), G.max_width, BOX, G).shape == (0,)
+
+
+def test_tiers_and_order():
+    good, sunk = top_grasp(0.0, z=0.18), top_grasp(0.05, z=0.08)
+    air = top_grasp(0.0, z=0.40)                                  # free, but touches nothing
+    tiers = screen_tiers(np.stack([sunk, air, good]), np.full(3, 0.04), BOX, G)
+    assert tiers.tolist() == [2, 1, 0]
+    assert reachable_order(np.stack([sunk, air, good]), tiers).tolist() == [2, 1, 0]
+    with pytest.raises(ValueError, match="finite"):
+        screen_tiers(good[None], [0.04], np.full((20, 3), np.nan), G)
+
+
+def test_pair_selector_drops_candidates_that_meet_the_cloud():
+    cloud = BOX
+    def cands(ys, zs):
+        P = np.stack([top_grasp(y, z=z) for y, z in zip(ys, zs)])
+        return Candidates(P, np.full(len(ys), 0.04), np.arange(len(ys), dtype=float), np.zeros(len(ys)))
+    # the widest-spaced pair has a sunk left grasp: it must not be chosen
+    left, right = cands([0.13, 0.08], [0.08, 0.18]), cands([-0.12], [0.18])
+    r = select_pair(left, right, cloud, G, PairConfig())
+    assert (r.left, r.right) == (1, 0) and r.rejected_object_collision == 1
+    # without the pruning the sunk grasp wins on spacing
+    r0 = select_pair(left, right, cloud, G, PairConfig(object_collision=False))
+    assert r0.left == 0
+    with pytest.raises(GraspNodesError, match="gripper-object collision 2"):
+        select_pair(cands([0.1], [0.08]), cands([-0.1], [0.08]), cloud, G)
