@@ -1,0 +1,49 @@
+"""Pieces of the paper benchmark that need no models: the FPS+KNN baseline regions and the
+summary of trial rows (rates, stage counts, per-object tables)."""
+from __future__ import annotations
+
+import numpy as np
+
+from grasp_nodes.bench.paper import DUAL_METHODS, SINGLE_METHODS, fps_knn_regions, summarise
+
+from geometry_fixtures import box_cloud  # noqa: E402
+
+
+def test_fps_knn_regions_are_far_apart_neighbourhoods():
+    pts = box_cloud(ext=(0.40, 0.10, 0.05), n=4000)
+    a, b = fps_knn_regions(pts, k=64, seed=3)
+    assert a.shape == b.shape == (64, 3)
+    # the two centres are near opposite ends of the long (x) axis
+    assert abs(a[:, 0].mean() - b[:, 0].mean()) > 0.3
+    # each region is a tight neighbourhood of cloud points
+    assert np.ptp(a[:, 0]) < 0.1 and np.ptp(b[:, 0]) < 0.1
+    assert len(fps_knn_regions(pts[:10], k=64)[0]) == 10
+
+
+def _row(mode, cat, stages):
+    methods = SINGLE_METHODS if mode == "single" else DUAL_METHODS
+    r = {"mode": mode, "category": cat, "seed": 0, "parsed_object": cat}
+    for m, st in zip(methods, stages):
+        ok = st == "ok"
+        r[m] = {"success": ok, "lifted": ok or st == "off_part", "cfr": st not in ("ground", "ik"),
+                "part_hit": ok, "stage": st, "plan_s": 1.0}
+    return r
+
+
+def test_summary_rates_stages_and_tables():
+    rows = [_row("single", "mug", ["ok", "ok", "ok", "ground", "generate"]),
+            _row("single", "mug", ["off_part", "ok", "ik", "ok", "generate"]),
+            _row("single", "knife", ["ok", "sim:dropped", "ok", "ok", "ok"]),
+            _row("dual", "basin", ["ok", "select", "ik"])]
+    s = summarise(rows)
+    assert s["single_trials"] == 3 and s["dual_trials"] == 1
+    assert s["single_gsr_ours"] == round(2 / 3, 3) and s["single_lifted_ours"] == 1.0
+    assert s["single_gsr_antipodal"] == round(1 / 3, 3)
+    assert s["single_stages_antipodal"] == {"generate": 2, "ok": 1}
+    assert s["single_cfr_ours_gt"] == round(2 / 3, 3)
+    # CFR over executed trials only leaves out the ones that planned nothing
+    assert s["single_cfr_executed_unconstrained"] == 1.0
+    assert s["single_per_object"]["mug"]["ours"] == {"gsr": 0.5, "lifted": 1.0, "cfr": 1.0,
+                                                     "part_hit": 0.5, "n": 2}
+    assert s["dual_gsr_ours"] == 1.0 and s["dual_gsr_fps_knn"] == 0.0
+    assert s["goal_single_gsr"] == 0.9 and s["goal_dual_gsr"] == 0.85
