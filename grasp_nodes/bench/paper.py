@@ -16,7 +16,8 @@ Perception runs once per trial and every method gets the same scene, parse and g
 * ``ours_noscreen`` (single): the same candidates without the single-arm screen
   (``planning.single``: collision on the observed cloud, two-contact force closure);
 * ``ours_gt``: the same with ground-truth grounding (object and part points from the renderer's
-  labels, on the same noisy depth), separating perception failures from grasp failures;
+  labels, on the same noisy depth, with the grounding node's outlier removal), separating
+  perception failures from grasp failures;
 * ``unconstrained`` (single): unconstrained diffusion on the object cloud + the geometric part
   post-filter, same samples and steps;
 * ``antipodal`` (single): an analytic antipodal sampler on the observed part cloud
@@ -102,7 +103,7 @@ def _init_worker(threads: int = 1) -> None:
 def _ground_truth_clouds(frame, scene, regions):
     """Object and region points (base frame) from the renderer's labels on the noisy depth."""
     from ..grounding.model import part_space
-    from ..grounding.regions import region_indices
+    from ..grounding.regions import region_indices, remove_outliers
     from ..scenes.render import backproject
     from ..vocabulary import load_vocabulary
     vocab = load_vocabulary()
@@ -113,7 +114,16 @@ def _ground_truth_clouds(frame, scene, regions):
     local = frame.part.ravel()[idx]
     glob = np.array([space.index(obj.part_names[p]) if p >= 0 else -1 for p in local], np.int64)
     cat = vocab.categories[obj.category]
-    return pts, [pts[region_indices(pts, glob, space, cat, r)] for r in regions]
+    # the labels are exact but the depth is noisy: silhouette pixels land off the object. The
+    # same statistical outlier removal as the grounding node (object, then each region)
+    g = _CTX["grounder"]
+    keep = remove_outliers(pts, g.outlier_k, g.outlier_std)
+    pts, glob = pts[keep], glob[keep]
+    out = []
+    for r in regions:
+        rp = pts[region_indices(pts, glob, space, cat, r)]
+        out.append(rp[remove_outliers(rp, g.outlier_k, g.outlier_std)])
+    return pts, out
 
 
 def _perceive(text, scene, frame):
