@@ -146,7 +146,12 @@ class BagPlayer(Node):
             self.played += 1
 
     def close(self) -> None:
+        """Stop playback and wait for the playing thread, so no publish is in flight when the
+        node (and its publishers) is destroyed."""
         self._stop.set()
+        t = getattr(self, "_thread", None)
+        if t is not None and t.is_alive() and t is not threading.current_thread():
+            t.join(timeout=5.0)
 
 
 def main(args=None):

@@ -60,7 +60,7 @@ def test_camera_stall_and_recovery(domain_id, tmp_path):
         player = s.graph.procs["bag_player"]
         s.allow_dead = {"bag_player"}
         player.send_signal(signal.SIGINT)
-        assert player.wait(15) == 0
+        assert player.wait(30) == 0
         time.sleep(1.0)
         stale = ground(0.5)
         assert stale.status == Status.NO_DATA and "old" in stale.message, stale.message
