@@ -10,11 +10,11 @@ from rosharness import InProcess, wait_for
 from sensor_msgs.msg import CameraInfo, Image
 
 from grasp_nodes import conversions as cv
-from grasp_nodes.cellconfig import load_cell_config
 from grasp_nodes.nodes.common import SENSOR_QOS
 from grasp_nodes.nodes.part_grounding import PartGrounding
 
-CELL = load_cell_config()
+from scene_fixtures import CELL  # noqa: E402  (re-exported: the cell whose camera the rig publishes)
+
 CAM_FRAME = "camera_color_optical_frame"
 
 

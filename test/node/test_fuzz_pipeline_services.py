@@ -14,7 +14,7 @@ import pytest
 import rclpy
 from grasp_msgs.msg import Grasp, RegionSpec
 from grasp_msgs.srv import GenerateGrasps, GroundParts, PlanGrasp
-from grounding_rig import CELL, Rig
+from grounding_rig import Rig
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 from rosharness import ros_domain_ids
@@ -24,8 +24,9 @@ from grasp_nodes import conversions as cv
 from grasp_nodes.nodes.grasp_generator import GraspGenerator
 from grasp_nodes.nodes.grasp_planner import GraspPlanner
 from grasp_nodes.nodes.instruction_parser import InstructionParser
-from grasp_nodes.scenes import compose_scene, render_frame
 from grasp_nodes.status import Status
+
+from scene_fixtures import mug_scene  # noqa: E402
 
 STATUSES = {int(s) for s in Status}
 FUZZ = settings(max_examples=30, deadline=None,
@@ -45,8 +46,7 @@ def rig():
             lambda ctx: GraspGenerator(context=ctx, namespace="left_arm"),
             lambda ctx: InstructionParser(context=ctx),
             lambda ctx: GraspPlanner(context=ctx, parameter_overrides=[wait]))
-    sc = compose_scene(4242, target="mug", n_objects=(3, 3), cell=CELL)
-    f = render_frame(sc, CELL.camera, rng=np.random.default_rng(1))
+    _, f = mug_scene()
     r.publish(f.color, f.depth)
     yield r
     r.g.close()

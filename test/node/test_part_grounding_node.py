@@ -5,20 +5,20 @@ from __future__ import annotations
 import numpy as np
 import pytest
 import rclpy
-from grounding_rig import CELL, Rig
+from grounding_rig import Rig
 from rosharness import InProcess
 
 from grasp_nodes import conversions as cv
 from grasp_nodes.nodes.common import ConfigError
 from grasp_nodes.nodes.part_grounding import PartGrounding
-from grasp_nodes.scenes import compose_scene, render_frame
 from grasp_nodes.status import Status
+
+from scene_fixtures import mug_scene  # noqa: E402
 
 
 @pytest.fixture(scope="module")
 def scene_frame():
-    sc = compose_scene(4242, target="mug", n_objects=(3, 3), cell=CELL)
-    return sc, render_frame(sc, CELL.camera, rng=np.random.default_rng(1))
+    return mug_scene()
 
 
 @pytest.fixture(scope="module")

@@ -17,6 +17,8 @@ from grasp_nodes.scenes import COLOUR_RGB, compose_scene, render_frame
 from grasp_nodes.status import GraspNodesError, Status
 from grasp_nodes.vocabulary import load_vocabulary
 
+from scene_fixtures import mug_scene  # noqa: E402
+
 torch.set_num_threads(1)
 CELL = load_cell_config()
 VOCAB = load_vocabulary()
@@ -25,8 +27,7 @@ NAMES = list(VOCAB.category_names)
 
 @pytest.fixture(scope="module")
 def frame_scene():
-    sc = compose_scene(4242, target="mug", n_objects=(3, 3), cell=CELL)
-    return sc, render_frame(sc, CELL.camera, rng=np.random.default_rng(1))
+    return mug_scene()
 
 
 @pytest.fixture(scope="module")
