@@ -77,14 +77,17 @@ class Graph:
     def dead(self) -> dict:
         return {k: p.returncode for k, p in self.procs.items() if p.poll() is not None}
 
-    def stop(self, timeout: float = 15.0) -> dict:
+    def stop(self, timeout: float = 30.0) -> dict:
+        """SIGINT to every process, then one shared deadline for all of them to exit (all
+        tear down at once on two cores; waiting in turn would give the first the least time)."""
         for p in self.procs.values():
             if p.poll() is None:
                 p.send_signal(signal.SIGINT)
         codes = {}
+        deadline = time.monotonic() + timeout
         for k, p in self.procs.items():
             try:
-                codes[k] = p.wait(timeout)
+                codes[k] = p.wait(max(0.1, deadline - time.monotonic()))
             except subprocess.TimeoutExpired:
                 os.killpg(p.pid, signal.SIGKILL)
                 codes[k] = p.wait(5)

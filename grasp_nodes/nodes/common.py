@@ -82,6 +82,12 @@ def run(node_factory: Callable[[], Node], multithreaded: bool = False, after_spi
             executor.spin()
         except (KeyboardInterrupt, ExternalShutdownException):
             pass
+        except Exception:  # noqa: BLE001
+            # SIGINT shuts the context down while a multithreaded executor builds its wait
+            # set: rclpy raises RCLError ("the given context is not valid") instead of
+            # ExternalShutdownException. That is a clean shutdown; anything else is not.
+            if node.context.ok():
+                raise
         if after_spin is not None:
             code = after_spin(node)
         else:
