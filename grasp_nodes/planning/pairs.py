@@ -115,6 +115,22 @@ def reachable_order(poses: np.ndarray, tiers=None) -> np.ndarray:
     return np.lexsort((np.arange(len(P)), up, t))
 
 
+def wrench_frame(cloud: np.ndarray) -> tuple[np.ndarray, float]:
+    """(centroid, radius) of an observed cloud: the reference of :func:`cloud_epsilon`."""
+    center = cloud.mean(0)
+    return center, float(np.linalg.norm(cloud - center, axis=1).max()) or 1e-3
+
+
+def cloud_epsilon(points, normals, frame: tuple[np.ndarray, float], friction: float) -> float:
+    """Ferrari-Canny epsilon of finger contacts on an observed cloud: wrenches about the
+    cloud's centroid, torques scaled by its radius (``frame`` from :func:`wrench_frame`),
+    friction cones (8-sided) plus the torsional friction of a ~4 mm pad patch."""
+    center, L = frame
+    gamma = 2.0 / 3.0 * friction * 4e-3
+    return epsilon_quality(contact_wrenches(points, normals, friction, center, L, 8,
+                                            np.full(len(points), gamma)))
+
+
 def _ranked_subset(c: Candidates, keep: np.ndarray, limit: int) -> np.ndarray:
     idx = np.flatnonzero(keep)
     return idx[np.argsort(c.global_energy[idx])][:limit]
@@ -146,13 +162,11 @@ def select_pair(left: Candidates, right: Candidates, cloud: np.ndarray, gripper:
         rej_obj = int((~fl).sum() + (~fr).sum())
         li, ri = li[fl], ri[fr]
     tree = cKDTree(cloud)
-    center = cloud.mean(0)
-    L = float(np.linalg.norm(cloud - center, axis=1).max()) or 1e-3
+    frame = wrench_frame(cloud)
     con_l = {i: cloud_contacts(cloud, tree, gripper, left.poses[i], left.widths[i]) for i in li}
     con_r = {j: cloud_contacts(cloud, tree, gripper, right.poses[j], right.widths[j]) for j in ri}
     surf_l = {i: cloud[tree.query(left.poses[i][:3, 3])[1]] for i in li}
     surf_r = {j: cloud[tree.query(right.poses[j][:3, 3])[1]] for j in ri}
-    gamma = 2.0 / 3.0 * cfg.friction * 4e-3   # torsional friction of a ~4 mm pad patch
     # Examine pairs by decreasing spacing: the first that passes both tests is the answer, and
     # the rejection counts are those of the pairs examined before it.
     pairs = [(float(np.linalg.norm(surf_l[i] - surf_r[j])), int(i), int(j)) for i in li for j in ri]
@@ -171,7 +185,7 @@ def select_pair(left: Candidates, right: Candidates, cloud: np.ndarray, gripper:
         N = np.vstack([con_l[i].normals, con_r[j].normals])
         eps = 0.0
         if len(P) == 4:
-            eps = epsilon_quality(contact_wrenches(P, N, cfg.friction, center, L, 8, np.full(4, gamma)))
+            eps = cloud_epsilon(P, N, frame, cfg.friction)
         if eps <= FC_EPS:
             rej_fc += 1
             continue

@@ -21,9 +21,9 @@ import numpy as np
 from scipy.spatial import cKDTree
 
 from ..grasping.cloud_antipodal import cloud_collision_free
-from ..grasping.quality import FC_EPS, contact_wrenches, epsilon_quality
+from ..grasping.quality import FC_EPS
 from ..gripper import GripperModel
-from .pairs import cloud_contacts
+from .pairs import cloud_contacts, cloud_epsilon, wrench_frame
 
 __all__ = ["screen_tiers"]
 
@@ -39,13 +39,10 @@ def screen_tiers(poses, widths, cloud, gripper: GripperModel, table_z: float | N
     free = cloud_collision_free(P, gripper.max_width, cloud, gripper, table_z)
     tiers = np.where(free, 1, 2).astype(np.int8)
     tree = cKDTree(cloud)
-    center = cloud.mean(0)
-    L = float(np.linalg.norm(cloud - center, axis=1).max()) or 1e-3
-    gamma = 2.0 / 3.0 * friction * 4e-3        # torsional friction of a ~4 mm pad patch
+    frame = wrench_frame(cloud)
     w = np.broadcast_to(np.asarray(widths, float), (len(P),))
     for i in np.flatnonzero(free):
         c = cloud_contacts(cloud, tree, gripper, P[i], float(w[i]))
-        if len(c.points) == 2 and epsilon_quality(
-                contact_wrenches(c.points, c.normals, friction, center, L, 8, np.full(2, gamma))) > FC_EPS:
+        if len(c.points) == 2 and cloud_epsilon(c.points, c.normals, frame, friction) > FC_EPS:
             tiers[i] = 0
     return tiers
