@@ -247,6 +247,46 @@ def case_dual(gripper, quick: bool) -> dict:
     return {**out, **_bracket("dual", make, held2, pred, quick, span=(0.5, 1.5))}
 
 
+def fin_object(gap: float = 0.03):
+    """A 10 mm fin standing between two walls whose inner faces are ``gap`` from its middle,
+    on one base plate (all one part): a pinch of the fin that a fully open Baxter jaw cannot
+    reach (its finger links land on the walls) and a pre-shaped one can."""
+    import trimesh
+
+    from ..grasping.shapes import compose
+    parts = []
+    for ext, c in (((0.12, 0.06, 0.01), (0, 0, 0.005)), ((0.01, 0.06, 0.05), (0, 0, 0.035)),
+                   ((0.01, 0.06, 0.05), (gap + 0.005, 0, 0.035)),
+                   ((0.01, 0.06, 0.05), (-gap - 0.005, 0, 0.035))):
+        b = trimesh.creation.box(extents=ext)
+        b.apply_translation(c)
+        parts.append((b, 0))
+    return compose("fin", ("body",), parts, density=500.0)
+
+
+def case_preshape(gripper) -> dict:
+    """The jaw opens to the commanded width before the approach (Baxter SDK
+    ``command_position``): a top-down pinch of :func:`fin_object`'s fin pre-shaped to 20 mm
+    starts clear of the walls and holds; fully open, its finger links start inside the walls
+    (the trial reports the start penetration, the FCL check calls it a collision)."""
+    from ..grasping.collision import check_collision_batch, object_bvh
+    from ..grasping.mesh import mesh_from_object
+    from ..physics.mujoco_trial import build_trial_model
+    obj = fin_object()
+    T = grasp_pose([1, 0, 0], [0, 0, -1], [0, 0, 0.045])
+    tm = build_trial_model(obj, gripper)
+    bvh = object_bvh(mesh_from_object(obj))
+    out = {}
+    for name, w in (("preshaped", 0.02), ("open", None)):
+        r = tm.run(T, 0, width=w)
+        col = check_collision_batch(gripper, T[None], gripper.max_width if w is None else w, bvh,
+                                    table_z=0.0, with_distance=False)[0][0]
+        out.update({f"preshape_{name}_held": bool(r.success),
+                    f"preshape_{name}_start_penetration_mm": round(1000 * r.start_penetration_m, 2),
+                    f"preshape_{name}_collision": bool(col)})
+    return out
+
+
 def case_shake() -> dict:
     from ..physics.mujoco_trial import TrialConfig, shake_peaks
     pk = shake_peaks(TrialConfig())
@@ -262,6 +302,7 @@ def run(quick: bool = False) -> dict:
     out.update(case_horizontal(g, quick))
     out.update(case_vertical(g, quick))
     out.update(case_dual(g, quick))
+    out.update(case_preshape(g))
     return out
 
 

@@ -16,7 +16,8 @@ Scene (built once per object and gripper, in memory; each trial only resets the 
   (``multiccd``) are set explicitly, never left to the MuJoCo version's default.
 
 Trial (``T_obj_grasp`` in the grasp convention of :mod:`grasp_nodes.gripper`): hand placed at
-the pose with the fingers open; settle; close at ``close_speed`` (the command runs past
+the pose with the jaw pre-shaped to the commanded opening (the plan's grasp width, as a Baxter
+cell commands ``command_position`` before the approach; default fully open); settle; close at ``close_speed`` (the command runs past
 contact, the force limit sets the grip); squeeze; lift ``lift_height`` straight up; shake:
 three translations (x, y, z) and two rotations (+ then -, about a horizontal axis through
 the grasp centre), each one smooth pulse ``amp * 64 s^3 (1-s)^3`` (zero velocity AND
@@ -387,6 +388,7 @@ class _HandIds:
     mocap: int
     q_free: int
     q_fingers: tuple[int, int]                       # (finger_pos, finger_neg) qpos addresses
+    acts: tuple[int, int]                            # (act_pos, act_neg) actuator ids
     bodies: frozenset                                # hand + finger bodies
     finger_geoms: tuple[frozenset, frozenset]        # geoms of (finger_pos, finger_neg)
 
@@ -394,11 +396,13 @@ class _HandIds:
     def find(cls, m: mujoco.MjModel, suffix: str) -> "_HandIds":
         bid = lambda n: mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_BODY, n + suffix)  # noqa: E731
         jid = lambda n: mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_JOINT, n + suffix)  # noqa: E731
+        aid = lambda n: mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_ACTUATOR, n + suffix)  # noqa: E731
         fb = (bid("finger_pos"), bid("finger_neg"))
         return cls(body=bid("hand"), mocap=int(m.body_mocapid[bid("hand_target")]),
                    q_free=int(m.jnt_qposadr[jid("hand_free")]),
                    q_fingers=(int(m.jnt_qposadr[jid("finger_pos")]),
                               int(m.jnt_qposadr[jid("finger_neg")])),
+                   acts=(int(aid("act_pos")), int(aid("act_neg"))),
                    bodies=frozenset((bid("hand"),) + fb),
                    finger_geoms=tuple(frozenset(g for g in range(m.ngeom) if m.geom_bodyid[g] == b)
                                       for b in fb))
@@ -486,12 +490,33 @@ class _TrialScene:
         return worst, float(math.acos(min(1.0, max(-1.0, c))))
 
     # ---------------------------------------------------------------------------------
-    def _simulate(self, poses, seed: int):
-        """Run one trial with hand k at ``poses[k]``.
+    def strokes(self, widths) -> np.ndarray:
+        """(n_hands,) finger stroke (each finger's travel from closed) at the commanded pre-grasp
+        openings ``widths`` (pad gaps, m; None or a None entry: fully open). An opening outside
+        ``[min_width, max_width]`` (1 um tolerance) or not finite raises ValueError."""
+        g = self.gripper
+        if widths is None:
+            widths = [None] * len(self.hands)
+        widths = list(widths)
+        if len(widths) != len(self.hands):
+            raise ValueError(f"{len(self.hands)} opening width(s) needed, got {len(widths)}")
+        out = np.empty(len(self.hands))
+        for k, w in enumerate(widths):
+            w = g.max_width if w is None else float(w)
+            if not (math.isfinite(w) and g.min_width - 1e-6 <= w <= g.max_width + 1e-6):
+                raise ValueError(f"opening width {w!r} outside [{g.min_width}, {g.max_width:.6f}] m")
+            out[k] = min(max((w - g.min_width) / 2.0, 0.0), g.finger_stroke)
+        return out
+
+    def _simulate(self, poses, seed: int, widths=None):
+        """Run one trial with hand k at ``poses[k]``, its jaw pre-shaped to ``widths[k]``
+        (the commanded opening before closing, as the Baxter SDK's ``command_position``;
+        None: fully open).
 
         Returns ``(reason, touches, drift, rot_drift, lift)``: touches per hand at the end.
         """
         m, d, g, cfg = self.model, self.data, self.gripper, self.cfg
+        stroke = self.strokes(widths)
         none = [(False, False)] * len(self.hands)
         rng = np.random.default_rng(seed)
         signs = rng.choice([-1.0, 1.0], size=4)
@@ -504,24 +529,26 @@ class _TrialScene:
         qs = [_mat2quat(R) for R in Rs]
         mocap = [h.mocap for h in self.hands]
         d.qpos[self.q_obj:self.q_obj + 7] = [0, 0, 0, 1, 0, 0, 0]
-        for h, p, q in zip(self.hands, P0, qs):
+        for h, p, q, s in zip(self.hands, P0, qs, stroke):
             d.qpos[h.q_free:h.q_free + 3] = p
             d.qpos[h.q_free + 3:h.q_free + 7] = q
-            d.qpos[list(h.q_fingers)] = g.finger_stroke
+            d.qpos[list(h.q_fingers)] = s
             d.mocap_pos[h.mocap] = p
             d.mocap_quat[h.mocap] = q
-        d.ctrl[:] = g.finger_stroke
+            d.ctrl[list(h.acts)] = s
         mujoco.mj_forward(m, d)
         self._pen0 = self.gripper_penetration()
         obj_z0 = float(d.xipos[self.b_obj][2])
         dt = cfg.timestep
 
-        # settle, then close: the command ramps past fully closed at close_speed
+        # settle, then close: every hand's command ramps from its opening past fully closed
+        # at close_speed (a pre-shaped jaw reaches the object sooner, at the same speed)
         mujoco.mj_step(m, d, _steps(cfg.settle_time, dt))
-        travel = g.finger_stroke + cfg.close_overshoot
-        n_close = _steps(travel / cfg.close_speed, dt)
-        for i in range(n_close):
-            d.ctrl[:] = g.finger_stroke - travel * (i + 1) / n_close
+        travel = stroke + cfg.close_overshoot
+        n_hand = [_steps(t / cfg.close_speed, dt) for t in travel]
+        for i in range(max(n_hand)):
+            for h, s, t, n in zip(self.hands, stroke, travel, n_hand):
+                d.ctrl[list(h.acts)] = s - t * min(i + 1, n) / n
             mujoco.mj_step(m, d)
             self._comply(Rs)
         for _ in range(_steps(cfg.squeeze_time, dt)):
@@ -617,9 +644,10 @@ class TrialModel(_TrialScene):
         self.hand_bodies = set(h.bodies)
         self.finger_geoms = tuple(set(f) for f in h.finger_geoms)
 
-    def run(self, T_obj_grasp, seed: int = 0) -> TrialResult:
+    def run(self, T_obj_grasp, seed: int = 0, width: float | None = None) -> TrialResult:
+        """One trial; ``width``: the commanded opening before closing (None: fully open)."""
         T = check_pose(T_obj_grasp, "T_obj_grasp")
-        reason, touches, drift, rot, lift = self._simulate([T], seed)
+        reason, touches, drift, rot, lift = self._simulate([T], seed, [width])
         return TrialResult(reason == "ok", all(touches[0]), drift, reason, lift, self._pen0, rot)
 
 
@@ -629,10 +657,11 @@ class DualTrialModel(_TrialScene):
 
     n_hands: ClassVar[int] = 2
 
-    def run(self, T_obj_grasp_a, T_obj_grasp_b, seed: int = 0) -> DualTrialResult:
+    def run(self, T_obj_grasp_a, T_obj_grasp_b, seed: int = 0, widths=None) -> DualTrialResult:
+        """One trial; ``widths``: (a, b) commanded openings before closing (None: fully open)."""
         Ta = check_pose(T_obj_grasp_a, "T_obj_grasp_a")
         Tb = check_pose(T_obj_grasp_b, "T_obj_grasp_b")
-        reason, touches, drift, rot, lift = self._simulate([Ta, Tb], seed)
+        reason, touches, drift, rot, lift = self._simulate([Ta, Tb], seed, widths)
         return DualTrialResult(reason == "ok", reason, all(touches[0]), all(touches[1]), drift,
                                lift, self._pen0, rot)
 
@@ -676,10 +705,11 @@ def _cached_model(obj, gripper, cfg, cls=TrialModel):
 
 
 def run_trial(obj, T_obj_grasp, gripper: GripperModel, seed: int = 0,
-              cfg: TrialConfig | None = None) -> TrialResult:
-    """One lift-and-shake trial; the compiled scene is cached per (object, gripper, config)."""
+              cfg: TrialConfig | None = None, width: float | None = None) -> TrialResult:
+    """One lift-and-shake trial; the compiled scene is cached per (object, gripper, config).
+    ``width``: the commanded opening before closing (the plan's grasp width; None: fully open)."""
     check_pose(T_obj_grasp, "T_obj_grasp")
-    return _cached_model(obj, gripper, cfg or TrialConfig()).run(T_obj_grasp, seed)
+    return _cached_model(obj, gripper, cfg or TrialConfig()).run(T_obj_grasp, seed, width)
 
 
 def run_trials(obj, T_obj_grasp, gripper: GripperModel, seed: int = 0,
@@ -695,9 +725,10 @@ def run_trials(obj, T_obj_grasp, gripper: GripperModel, seed: int = 0,
 
 
 def run_dual_trial(obj, T_obj_grasp_a, T_obj_grasp_b, gripper: GripperModel, seed: int = 0,
-                   cfg: TrialConfig | None = None) -> DualTrialResult:
-    """One two-hand lift-and-shake trial; the compiled scene is cached like :func:`run_trial`."""
+                   cfg: TrialConfig | None = None, widths=None) -> DualTrialResult:
+    """One two-hand lift-and-shake trial; the compiled scene is cached like :func:`run_trial`.
+    ``widths``: (a, b) commanded openings before closing (None: both fully open)."""
     check_pose(T_obj_grasp_a, "T_obj_grasp_a")
     check_pose(T_obj_grasp_b, "T_obj_grasp_b")
     return _cached_model(obj, gripper, cfg or TrialConfig(), DualTrialModel).run(
-        T_obj_grasp_a, T_obj_grasp_b, seed)
+        T_obj_grasp_a, T_obj_grasp_b, seed, widths)

@@ -57,3 +57,22 @@ def test_oracle_finds_a_mug_handle_grasp_and_a_basin_pair():
     assert r["success"] and r["reason"] == "ok", r
     with pytest.raises(ValueError, match="mode"):
         oracle.oracle_scene(oracle.paper_scene("mug", 0), "triple", "handle")
+
+
+def test_preshaped_jaw_starts_at_the_commanded_opening(gripper):
+    r = judge.case_preshape(gripper)
+    assert r["preshape_preshaped_held"] and not r["preshape_preshaped_collision"], r
+    assert r["preshape_preshaped_start_penetration_mm"] < 0.5, r
+    # fully open, the finger links start 7 mm inside the walls: what the pre-shape avoids
+    assert r["preshape_open_collision"] and r["preshape_open_start_penetration_mm"] > 5.0, r
+
+
+def test_opening_width_is_validated_and_maps_to_the_finger_stroke(gripper):
+    from grasp_nodes.physics.mujoco_trial import build_dual_trial_model
+    tm = build_dual_trial_model(judge.fin_object(), gripper)
+    s = tm.strokes([0.02, None])
+    assert s[0] == pytest.approx((0.02 - gripper.min_width) / 2)
+    assert s[1] == pytest.approx(gripper.finger_stroke)
+    for bad in ([float("nan"), None], [gripper.max_width + 1e-3, None], [0.0, None], [0.02]):
+        with pytest.raises(ValueError):
+            tm.strokes(bad)
