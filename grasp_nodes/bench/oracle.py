@@ -3,8 +3,9 @@
 For a benchmark scene (:func:`grasp_nodes.scenes.compose_scene`) the oracle knows what no
 method does: the target's ground-truth mesh and part labels. It samples antipodal grasps on the
 requested part of the mesh (:func:`grasp_nodes.grasping.antipodal.sample_antipodal`, table
-aware), keeps those whose open gripper is free of the target and the table (FCL) and whose two
-fingers close on the part, solves Baxter IK on the cell (pre-grasp then grasp,
+aware), keeps those whose gripper, pre-shaped to the grasp's opening (the planner's width rule
+on the true surface), is free of the target and the table (FCL) and whose two fingers close on
+the part, solves Baxter IK on the cell (pre-grasp then grasp,
 :func:`grasp_nodes.kinematics.ik.solve_grasp_ik`; the arm on the grasp's side first), and runs
 the judge (:mod:`grasp_nodes.physics.mujoco_trial`, the same trial and seed as the paper
 bench's execution) until one succeeds. Dual arm: the left arm's candidates (IK-feasible on the
@@ -47,25 +48,47 @@ def _reachable(arm: str, T_base_grasp) -> bool:
 
 
 def part_candidates(obj, part_name: str, n: int, seed: int):
-    """(N,4,4) collision-free grasps on the part (object frame) whose fingers close on it."""
+    """``(poses (N,4,4), widths (N,))``: grasps on the part (object frame) whose gripper,
+    pre-shaped to its opening, is free of the object and the table and whose fingers close on
+    the part. The opening is the planner's rule (:func:`grasp_nodes.grasping.cloud.grasp_widths`:
+    every surface point between the pads cleared by 5 mm a side) on a dense sample of the true
+    surface."""
     from ..grasping.antipodal import sample_antipodal
+    from ..grasping.cloud import grasp_widths
     from ..grasping.collision import check_collision_batch, object_bvh
     from ..grasping.contacts import close_fingers_batch, part_hit
-    from ..grasping.mesh import mesh_from_object
+    from ..grasping.mesh import mesh_from_object, sample_surface
     g = _ctx()["gripper"]
     mesh = mesh_from_object(obj)
     label = obj.part_label(part_name) if part_name else None
-    A = sample_antipodal(mesh, g, n, seed=seed, part=label, table_z=0.0, n_rotations=12)
-    if len(A) == 0:
-        return np.zeros((0, 4, 4))
-    col, _ = check_collision_batch(g, A.poses, g.max_width, object_bvh(mesh), table_z=0.0,
-                                   with_distance=False)
-    P = A.poses[~col]
+    none = np.zeros((0, 4, 4)), np.zeros(0)
+    # half along the contact normals, half with the closing axis tilted within a cone
+    A = [sample_antipodal(mesh, g, k, seed=seed + i, part=label, table_z=0.0,
+                          n_rotations=N_ROTATIONS, axis_cone=cone)
+         for i, (k, cone) in enumerate(((n - n // 2, 0.0), (n // 2, AXIS_CONE)))]
+    P = np.concatenate([a.poses for a in A])
     if len(P) == 0:
-        return P
+        return none
+    surface = sample_surface(mesh, SURFACE_SAMPLES, np.random.default_rng(seed))[0]
+    W = grasp_widths(P, surface, g)
+    col, _ = check_collision_batch(g, P, W, object_bvh(mesh), table_z=0.0, with_distance=False)
+    P, W = P[~col], W[~col]
+    if len(P) == 0:
+        return none
     cs = close_fingers_batch(mesh, g, P)
-    ok = [part_hit(c, label) if label is not None else c.both for c in cs]
-    return P[np.asarray(ok, bool)]
+    ok = np.asarray([part_hit(c, label) if label is not None else c.both for c in cs], bool)
+    return P[ok], W[ok]
+
+
+#: Surface samples of the true mesh for the oracle's pre-grasp openings (about 2-4 mm apart on
+#: the paper objects).
+SURFACE_SAMPLES = 20000
+#: Search breadth: rotations of the approach about each closing axis, and the half-angle (rad)
+#: of the cone within which half of the closing axes are tilted off the contact normal (inside
+#: the mu = 1 friction cone of 0.785 rad, so both contacts stay antipodal).
+N_ROTATIONS, AXIS_CONE = 6, 0.35
+#: Dual arm: reachable candidates kept per side (in physics order) before pairing them.
+DUAL_REACHABLE = 48
 
 
 #: Load capacities of one 20 N, mu = 1 pinch measured by ``bench judge`` (docs/judge.md
@@ -94,8 +117,8 @@ def load_ratio(obj, P, gripper, share: float = 1.0, cfg=None) -> np.ndarray:
     return np.hypot(t_par / (SPIN_CAPACITY_NM * k), t_perp / (COUPLE_CAPACITY_NM * k))
 
 
-def oracle_scene(scene, mode: str, part_name: str, budget: int = 512, max_ik: int = 48,
-                 max_trials: int = 16, seed: int | None = None, cfg=None) -> dict:
+def oracle_scene(scene, mode: str, part_name: str, budget: int = 2048, max_ik: int = 256,
+                 max_trials: int = 32, seed: int | None = None, cfg=None) -> dict:
     """Whether one grasp (``mode="single"``) or pair (``"dual"``) on ``part_name`` of the
     scene's target is reachable and succeeds in the judge. ``budget``: antipodal samples;
     ``max_ik``: IK attempts per arm; ``max_trials``: judge trials; ``cfg``: the judge's
@@ -112,19 +135,19 @@ def oracle_scene(scene, mode: str, part_name: str, budget: int = 512, max_ik: in
     sim_seed = int(scene.seed) % 100000 if scene.seed is not None else 0
     seed = sim_seed if seed is None else seed
     t0 = time.perf_counter()
-    P = part_candidates(obj, part_name, budget, seed)
-    rng = np.random.default_rng(seed)
-    P = P[rng.permutation(len(P))]
+    P, W = part_candidates(obj, part_name, budget, seed)
+    order = np.random.default_rng(seed).permutation(len(P))
+    P, W = P[order], W[order]
     if len(P):
-        P = P[np.argsort(load_ratio(obj, P, g, 1.0 if mode == "single" else 0.5, cfg),
-                         kind="stable")]
+        order = np.argsort(load_ratio(obj, P, g, 1.0 if mode == "single" else 0.5, cfg), kind="stable")
+        P, W = P[order], W[order]
     out = {"success": False, "candidates": int(len(P)), "ik_ok": 0, "trials": 0, "reason": "no_candidates"}
     if len(P) == 0:
         return {**out, "wall_s": round(time.perf_counter() - t0, 2)}
     y_obj = T_bo[1, 3]
     if mode == "single":
         ik_tries = 0
-        for T in P:
+        for T, w in zip(P, W):
             if ik_tries >= max_ik or out["trials"] >= max_trials:
                 break
             Tb = T_bo @ T
@@ -134,11 +157,11 @@ def oracle_scene(scene, mode: str, part_name: str, budget: int = 512, max_ik: in
                 continue
             out["ik_ok"] += 1
             out["trials"] += 1
-            r = run_trial(obj, T, g, seed=sim_seed, cfg=cfg)
+            r = run_trial(obj, T, g, seed=sim_seed, cfg=cfg, width=float(w))
             out["reason"] = r.reason
             if r.success:
                 out["success"] = True
-                out["grasp"] = np.asarray(T).tolist()
+                out["grasp"], out["width"] = np.asarray(T).tolist(), float(w)
                 break
         else:
             pass
@@ -147,35 +170,37 @@ def oracle_scene(scene, mode: str, part_name: str, budget: int = 512, max_ik: in
         return {**out, "wall_s": round(time.perf_counter() - t0, 2)}
     # dual: left arm takes the candidates on the +y side of the object, right arm the others
     yb = np.array([(T_bo @ T)[1, 3] for T in P])
-    sides = {"left": P[yb >= y_obj], "right": P[yb < y_obj]}
+    sides = {"left": yb >= y_obj, "right": yb < y_obj}
     reach = {}
-    for arm, C in sides.items():
-        keep = []
-        for T in C[:max_ik]:
+    for arm, on_side in sides.items():      # each side: the first DUAL_REACHABLE reachable ones
+        reach[arm] = []
+        for T, w in list(zip(P[on_side], W[on_side]))[:max_ik]:
+            if len(reach[arm]) >= DUAL_REACHABLE:
+                break
             if _reachable(arm, T_bo @ T):
-                keep.append(T)
-        reach[arm] = keep
+                reach[arm].append((T, float(w)))
     out["ik_ok"] = len(reach["left"]) + len(reach["right"])
     if not reach["left"] or not reach["right"]:
         out["reason"] = "ik"
         return {**out, "wall_s": round(time.perf_counter() - t0, 2)}
     pairs = []
-    for i, A in enumerate(reach["left"]):
-        for j, B in enumerate(reach["right"]):
+    for i, (A, _) in enumerate(reach["left"]):
+        for j, (B, _) in enumerate(reach["right"]):
             pairs.append((float(np.linalg.norm(A[:3, 3] - B[:3, 3])), i, j))
     pairs.sort(reverse=True)
     for _, i, j in pairs:
         if out["trials"] >= max_trials:
             break
-        A, B = reach["left"][i], reach["right"][j]
-        if gripper_gripper_collision(g, A, g.max_width, g, B, g.max_width, 0.0)[0]:
+        (A, wa), (B, wb) = reach["left"][i], reach["right"][j]
+        if gripper_gripper_collision(g, A, wa, g, B, wb, 0.0)[0]:
             continue
         out["trials"] += 1
-        r = run_dual_trial(obj, A, B, g, seed=sim_seed, cfg=cfg)
+        r = run_dual_trial(obj, A, B, g, seed=sim_seed, cfg=cfg, widths=(wa, wb))
         out["reason"] = r.reason
         if r.success:
             out["success"] = True
             out["grasp_a"], out["grasp_b"] = np.asarray(A).tolist(), np.asarray(B).tolist()
+            out["widths"] = [wa, wb]
             break
     return {**out, "wall_s": round(time.perf_counter() - t0, 2)}
 
@@ -198,10 +223,10 @@ def run(quick: bool = False, trials: int | None = None, log=print, categories=No
             r = oracle_scene(paper_scene(c, i), mode, part, **budget)
             ok.append(r["success"])
             found.setdefault(f"{mode}_{c}", []).append(
-                {k: r[k] for k in ("grasp", "grasp_a", "grasp_b") if k in r})
+                {k: r[k] for k in ("grasp", "width", "grasp_a", "grasp_b", "widths") if k in r})
             if log:
                 log(f"oracle {mode} {c} {i} ({part}): "
-                    f"{ {k: v for k, v in r.items() if not k.startswith('grasp')} }")
+                    f"{ {k: v for k, v in r.items() if not k.startswith(('grasp', 'width'))} }")
         out[f"oracle_{mode}_{c}"] = round(float(np.mean(ok)), 3)
         means[mode].append(out[f"oracle_{mode}_{c}"])
     for mode in ("single", "dual"):
@@ -232,10 +257,11 @@ def sensitivity(found: dict, configs: dict | None = None, log=print) -> dict:
             sim_seed = int(scene.seed) % 100000
             for name, (cfg, _) in configs.items():
                 if mode == "single" and "grasp" in f:
-                    ok = run_trial(obj, np.array(f["grasp"]), g, seed=sim_seed, cfg=cfg).success
+                    ok = run_trial(obj, np.array(f["grasp"]), g, seed=sim_seed, cfg=cfg,
+                                   width=f.get("width")).success
                 elif mode == "dual" and "grasp_a" in f:
                     ok = run_dual_trial(obj, np.array(f["grasp_a"]), np.array(f["grasp_b"]), g,
-                                        seed=sim_seed, cfg=cfg).success
+                                        seed=sim_seed, cfg=cfg, widths=f.get("widths")).success
                 else:
                     ok = False
                 res[name].append(bool(ok))

@@ -226,7 +226,9 @@ def fps_knn_regions(points: np.ndarray, k: int = 64, seed: int = 0) -> list[np.n
 
 # ------------------------------------------------------------------------- execution
 def _execute(scene, grasps, part_name) -> tuple[bool, bool, str]:
-    """(cfr, part_hit, sim reason) of the executed grasp(s) in the target's object frame."""
+    """(cfr, part_hit, sim reason) of the executed grasp(s) in the target's object frame: each
+    jaw pre-shaped to the plan's grasp width (the opening the plan commands before closing),
+    checked for collision at that opening and run in the judge with it."""
     from ..grasping.collision import check_collision_batch, gripper_gripper_collision, object_bvh
     from ..grasping.contacts import close_fingers_batch, part_hit
     from ..grasping.mesh import mesh_from_object
@@ -236,17 +238,19 @@ def _execute(scene, grasps, part_name) -> tuple[bool, bool, str]:
     mesh = mesh_from_object(obj)
     Tinv = np.linalg.inv(scene.poses[0])
     P = np.stack([Tinv @ T for T, _ in grasps])
-    col, _ = check_collision_batch(g, P, g.max_width, object_bvh(mesh), table_z=0.0, with_distance=False)
+    W = np.clip([w for _, w in grasps], g.min_width, g.max_width)
+    col, _ = check_collision_batch(g, P, W, object_bvh(mesh), table_z=0.0, with_distance=False)
     cfr = not col.any()
     if len(P) == 2:
-        cfr &= not gripper_gripper_collision(g, P[0], g.max_width, g, P[1], g.max_width, 0.0)[0]
+        cfr &= not gripper_gripper_collision(g, P[0], W[0], g, P[1], W[1], 0.0)[0]
     contacts = close_fingers_batch(mesh, g, P)
     if part_name:     # a part was asked for: every gripper's two fingers on it
         hit = part_name in obj.part_names and all(part_hit(c, obj.part_names.index(part_name)) for c in contacts)
     else:             # the whole object: both fingers of every gripper on it
         hit = all(c.both for c in contacts)
     seed = int(scene.seed) % 100000
-    r = run_trial(obj, P[0], g, seed=seed) if len(P) == 1 else run_dual_trial(obj, P[0], P[1], g, seed=seed)
+    r = (run_trial(obj, P[0], g, seed=seed, width=W[0]) if len(P) == 1
+         else run_dual_trial(obj, P[0], P[1], g, seed=seed, widths=W))
     return bool(cfr), bool(hit), r.reason
 
 

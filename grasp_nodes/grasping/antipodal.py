@@ -38,16 +38,30 @@ class AntipodalGrasps:
         return len(self.poses)
 
 
-def frames_about_axis(x_axis: np.ndarray, angles: np.ndarray) -> np.ndarray:
-    """(N,3,3) rotations with first column ``x_axis`` (N,3) and z rotated by ``angles`` about it."""
-    x = x_axis / np.linalg.norm(x_axis, axis=1, keepdims=True)
+def _perpendicular_basis(axis: np.ndarray):
+    """``(x, u, v)``: ``axis`` (N,3) normalised and two unit vectors completing a right-handed
+    orthonormal frame (x, u, v)."""
+    x = axis / np.linalg.norm(axis, axis=1, keepdims=True)
     ref = np.where(np.abs(x[:, 2:3]) < 0.9, np.array([[0, 0, 1.0]]), np.array([[1.0, 0, 0]]))
     u = np.cross(ref, x)
     u /= np.linalg.norm(u, axis=1, keepdims=True)
-    v = np.cross(x, u)
+    return x, u, np.cross(x, u)
+
+
+def frames_about_axis(x_axis: np.ndarray, angles: np.ndarray) -> np.ndarray:
+    """(N,3,3) rotations with first column ``x_axis`` (N,3) and z rotated by ``angles`` about it."""
+    x, u, v = _perpendicular_basis(x_axis)
     z = np.cos(angles)[:, None] * u + np.sin(angles)[:, None] * v
     y = np.cross(z, x)
     return np.stack([x, y, z], axis=2)
+
+
+def _tilt(d: np.ndarray, angle: np.ndarray, phase: np.ndarray) -> np.ndarray:
+    """(N,3) unit vectors ``d`` turned by ``angle`` (N,) towards the direction ``phase`` (N,)
+    about them."""
+    x, u, v = _perpendicular_basis(d)
+    side = np.cos(phase)[:, None] * u + np.sin(phase)[:, None] * v
+    return np.cos(angle)[:, None] * x + np.sin(angle)[:, None] * side
 
 
 def _table_standoff(gripper, R, c, s, table_z, s_max, clearance=1e-3):
@@ -68,7 +82,7 @@ def sample_antipodal(mesh: MeshData, gripper: GripperModel, n: int, seed: int = 
                      part: int | None = None, mu: float | None = None, n_rotations: int = 4,
                      clearance: float = 4e-3, standoff: tuple[float, float] | None = None,
                      max_samples: int | None = None,
-                     table_z: float | None = None) -> AntipodalGrasps:
+                     table_z: float | None = None, axis_cone: float = 0.0) -> AntipodalGrasps:
     """Sample up to ``n`` antipodal grasps (deterministic for ``seed``).
 
     part: restrict the first contact p to faces of that part label (the opposite contact may
@@ -79,13 +93,19 @@ def sample_antipodal(mesh: MeshData, gripper: GripperModel, n: int, seed: int = 
     (default 200 n). table_z: when given (object frame, e.g. 0.0 for an object resting on
     the table), each grasp's standoff is raised, within ``pad_length/2``, to the smallest value
     at which the open gripper clears the table by 1 mm; grasps that cannot clear it are kept
-    as sampled (a collision check labels them).
+    as sampled (a collision check labels them). axis_cone: half-angle (rad) of a cone about
+    the inward normal at p within which the closing axis is drawn (uniform in angle; 0: along
+    the normal); both contacts must still lie in their friction cones, so it must stay below
+    ``atan(mu)``. A tilted axis reaches pinches the normal one cannot, e.g. a thin edge
+    pinched by a gripper approaching from above at an angle.
     """
     if n < 0 or n_rotations < 1:
         raise ValueError("n must be >= 0 and n_rotations >= 1")
     rng = np.random.default_rng(seed)
     mu = gripper.friction if mu is None else float(mu)
     cos_max = np.cos(np.arctan(mu))
+    if not 0.0 <= axis_cone < np.arctan(mu):
+        raise ValueError(f"axis_cone {axis_cone!r} must be in [0, atan(mu) = {np.arctan(mu):.3f})")
     lo_w, hi_w = gripper.min_width, gripper.max_width - clearance
     if hi_w <= lo_w:
         raise ValueError(f"clearance {clearance} leaves no usable opening")
@@ -101,6 +121,8 @@ def sample_antipodal(mesh: MeshData, gripper: GripperModel, n: int, seed: int = 
         if len(pts) == 0:
             break
         d = -nrm
+        if axis_cone > 0:          # tilt the axis off the normal, within the cone
+            d = _tilt(d, rng.uniform(0.0, axis_cone, len(d)), rng.uniform(0, 2 * np.pi, len(d)))
         t, fq = mesh.raycast(pts + d * 1e-6, d, gripper.max_width, side="back")
         ok = (fq >= 0) & (t >= lo_w) & (t <= hi_w)
         if not ok.any():

@@ -102,8 +102,9 @@ def median_spacing(cloud: np.ndarray) -> float:
     return float(np.median(cKDTree(cloud).query(cloud, k=2)[0][:, 1]))
 
 
-def _closing_region(poses, cloud, gripper, margin=0.004):
+def _closing_region(poses, cloud, gripper, margin=None):
     """(N,P,3) cloud in each grasp frame and (N,P) mask of points between the open pads."""
+    margin = REGION_MARGIN if margin is None else margin
     R, t = poses[:, :3, :3], poses[:, :3, 3]
     loc = np.einsum("nji,npj->npi", R, cloud[None] - t[:, None])
     inside = ((np.abs(loc[..., 0]) < gripper.max_width / 2)
@@ -116,13 +117,28 @@ def grasp_widths(poses: np.ndarray, cloud: np.ndarray, gripper, clearance: float
     """(N,) finger opening before closing: wide enough that both pads clear the cloud points
     between them (symmetric about the grasp centre, plus ``clearance`` per side), clamped to
     [min_width, max_width]; max_width where no point is between the pads."""
+    poses = np.asarray(poses, float).reshape(-1, 4, 4)
+    cloud = np.asarray(cloud, float).reshape(-1, 3)
     if len(poses) == 0:
         return np.zeros(0)
+    if len(poses) * len(cloud) > _DENSE_LIMIT:
+        # a large cloud (a dense sample of a true surface): each grasp sees only the points
+        # within the closing region's bounding sphere, the same answer without the (N,P) array
+        tree = cKDTree(cloud)
+        r = float(np.linalg.norm([gripper.max_width / 2, gripper.pad_width / 2 + REGION_MARGIN,
+                                  gripper.pad_length / 2]))
+        near = tree.query_ball_point(poses[:, :3, 3], r)
+        return np.array([grasp_widths(T[None], cloud[idx], gripper, clearance)[0] if idx
+                         else gripper.max_width for T, idx in zip(poses, near)])
     loc, inside = _closing_region(poses, cloud, gripper)
     x = loc[..., 0]
     reach = np.where(inside, np.abs(x), -np.inf).max(1)
     w = np.where(inside.any(1), 2.0 * (reach + clearance), gripper.max_width)
     return np.clip(w, gripper.min_width, gripper.max_width)
+
+
+_DENSE_LIMIT = 2_000_000      # poses x points above which grasp_widths crops per grasp
+REGION_MARGIN = 0.004         # m, the closing region's allowance beyond the pads' width
 
 
 PAD_INSET = 0.002     # contacts count only this far inside the pad's edges (part filter)

@@ -175,6 +175,21 @@ def test_antipodal_table_aware_standoff(gripper):
     assert np.all(A.poses[:, 2, 2] <= 1e-9)              # every approach points down
 
 
+def test_antipodal_axis_cone_tilts_the_closing_axis_within_the_friction_cone(gripper):
+    obj = box_object((0.03, 0.2, 0.03))
+    mesh = mesh_from_object(obj)
+    A = sample_antipodal(mesh, gripper, 200, seed=1, axis_cone=0.35)
+    assert len(A) == 200
+    # the closing axis against the normals of the faces it lands on: tilted, within the cone
+    n0 = mesh.face_normals[A.faces[:, 0]]
+    cos = np.abs(np.sum(A.poses[:, :3, 0] * n0, axis=1))
+    assert cos.min() >= np.cos(0.35) - 1e-6 and cos.min() < np.cos(0.1)
+    N = sample_antipodal(mesh, gripper, 50, seed=1)      # no cone: along the normals
+    assert np.allclose(np.abs(np.sum(N.poses[:, :3, 0] * mesh.face_normals[N.faces[:, 0]], 1)), 1.0)
+    with pytest.raises(ValueError, match="axis_cone"):
+        sample_antipodal(mesh, gripper, 10, axis_cone=0.8)     # beyond atan(mu = 1)
+
+
 def test_degenerate_and_open_meshes_raise():
     v = np.array([[0, 0, 0], [1, 0, 0], [0, 1, 0], [0, 0, 1]], float)
     with pytest.raises(ValueError, match="watertight"):

@@ -161,6 +161,30 @@ def test_widths_from_cloud():
     assert np.isclose(grasp_widths(np.eye(4)[None], pts + [0, 1, 0], g)[0], g.max_width)
 
 
+def test_widths_on_a_large_cloud_equal_the_dense_computation():
+    """Above the dense limit each grasp sees only the points near it: same widths."""
+    from grasp_nodes.grasping import cloud as cloud_mod
+    from grasp_nodes.grasping.antipodal import frames_about_axis
+    g = load_gripper("baxter_electric")
+    from geometry_fixtures import box_cloud
+    rng = np.random.default_rng(0)
+    pts = box_cloud(ext=(0.016, 0.3, 0.1), n=3000)        # a 16 mm slab
+    P = np.tile(np.eye(4), (40, 1, 1))
+    axes = np.array([1.0, 0, 0]) + rng.normal(scale=0.15, size=(40, 3))   # across the slab
+    P[:, :3, :3] = frames_about_axis(axes, rng.uniform(0, 6.3, 40))
+    P[:, :3, 3] = np.c_[rng.uniform(-0.004, 0.004, 40), rng.uniform(-0.1, 0.1, 40),
+                        rng.uniform(0.02, 0.08, 40)]
+    P[-1, :3, 3] = [1.0, 1.0, 1.0]                   # nothing near: fully open
+    dense = grasp_widths(P, pts, g)
+    limit, cloud_mod._DENSE_LIMIT = cloud_mod._DENSE_LIMIT, 1000
+    try:
+        cropped = grasp_widths(P, pts, g)
+    finally:
+        cloud_mod._DENSE_LIMIT = limit
+    np.testing.assert_array_equal(cropped, dense)
+    assert dense[-1] == g.max_width and (dense < g.max_width).sum() > 5
+
+
 def test_collision_filter_keeps_only_grasps_clear_of_the_cloud(model):
     """An untrained model puts many grasps through the box: the filter drops exactly those
     whose open gripper meets the (prepared) cloud; the rest come back."""
