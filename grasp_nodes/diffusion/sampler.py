@@ -233,8 +233,10 @@ def generate(model, object_cloud, part_cloud=None, num_samples: int = 128, seed:
             tol = max(0.005, 1.5 * median_spacing(part))
             drop("part_contact", part_contact_mask(poses, surface, part, gripper, tol=tol))
         if cfg.cloud_collision_filter and ok.any():
+            # at the opening the grasp will command (its width), not the jaw's full stroke
             free = np.zeros(len(ok), bool)
-            free[ok] = cloud_collision_free(poses[ok], gripper.max_width, surface, gripper)
+            free[ok] = cloud_collision_free(poses[ok], grasp_widths(poses[ok], surface, gripper),
+                                            surface, gripper)
             drop("collision", free)
         if part is not None and guided:
             strict = ok & (ep <= pt)

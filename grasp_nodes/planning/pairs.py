@@ -1,7 +1,7 @@
 """Dual-arm pair selection (UniDiffGrasp's cooperative filter), on the observed object cloud.
 
-1. drop candidates above the global / part energy thresholds, and those whose open gripper
-   has a cloud point inside its palm, fingers or pads (object collision on the cloud);
+1. drop candidates above the global / part energy thresholds, and those whose gripper, opened
+   to the grasp's width, has a cloud point inside its palm, fingers or pads (object collision on the cloud);
 2. prune the Cartesian product by inter-gripper collision (FCL boxes of the real gripper
    geometry, with a safety margin);
 3. keep pairs whose four finger contacts (closing each gripper on the cloud, normals from local
@@ -53,7 +53,7 @@ class PairConfig:
     friction: float = 0.8
     min_spacing_m: float = 0.0
     max_pairs: int = 4096          # the product is cut to the best-ranked candidates beyond this
-    object_collision: bool = True  # drop candidates whose open gripper meets the object cloud
+    object_collision: bool = True  # drop candidates whose gripper (at its width) meets the cloud
     object_mass_kg: float = 0.0    # > 0: the pair must carry this weight at the estimated COM
     min_load_factor: float = 1.5   # ... this many times over (the lift and shake add ~0.5 g: docs/judge.md)
     max_results: int = 1           # valid pairs to find (best first): the planner tries them in order
@@ -139,8 +139,8 @@ def select_pair(left: Candidates, right: Candidates, cloud: np.ndarray, gripper:
     rejected_energy = n_all - int(energy_ok(left).sum()) * int(energy_ok(right).sum())
     rej_obj = 0
     if cfg.object_collision:
-        fl = cloud_collision_free(left.poses[li], gripper.max_width, cloud, gripper)
-        fr = cloud_collision_free(right.poses[ri], gripper.max_width, cloud, gripper)
+        fl = cloud_collision_free(left.poses[li], left.widths[li], cloud, gripper)   # at the
+        fr = cloud_collision_free(right.poses[ri], right.widths[ri], cloud, gripper)  # openings
         rej_obj = int((~fl).sum() + (~fr).sum())
         li, ri = li[fl], ri[fr]
     tree = cKDTree(cloud)

@@ -2,8 +2,8 @@
 
 A generated candidate passes when, on the object cloud the grounding returned,
 
-1. the gripper arriving fully open has no cloud point inside its palm, fingers or pads and
-   stays above the table (:func:`grasp_nodes.grasping.cloud.cloud_collision_free`);
+1. the gripper arriving pre-shaped to the grasp's opening (its width) has no cloud point
+   inside its palm, fingers or pads and stays above the table (:func:`grasp_nodes.grasping.cloud.cloud_collision_free`);
 2. its two finger contacts (closing on the cloud, PCA normals:
    :func:`grasp_nodes.grasping.cloud.cloud_contacts`) are in force closure with friction cones
    and soft-finger torsion (Ferrari-Canny epsilon > 0).
@@ -37,11 +37,11 @@ def screen_tiers(poses, widths, cloud, gripper: GripperModel, table_z: float | N
     cloud = np.asarray(cloud, float)
     if cloud.ndim != 2 or cloud.shape[1] != 3 or len(cloud) < 10 or not np.isfinite(cloud).all():
         raise ValueError(f"object cloud must be finite (N,3) with N >= 10, got {cloud.shape}")
-    free = cloud_collision_free(P, gripper.max_width, cloud, gripper, table_z)
+    w = np.broadcast_to(np.asarray(widths, float), (len(P),))
+    free = cloud_collision_free(P, w, cloud, gripper, table_z)     # at each grasp's opening
     tiers = np.where(free, 1, 2).astype(np.int8)
     tree = cKDTree(cloud)
     frame = wrench_frame(cloud)
-    w = np.broadcast_to(np.asarray(widths, float), (len(P),))
     for i in np.flatnonzero(free):
         c = cloud_contacts(cloud, tree, gripper, P[i], float(w[i]))
         if len(c.points) == 2 and cloud_epsilon(c.points, c.normals, frame, friction) > FC_EPS:
