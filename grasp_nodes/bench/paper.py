@@ -85,7 +85,7 @@ def _init_worker(threads: int = 1) -> None:
 def _ground_truth_clouds(frame, scene, regions):
     """Object and region points (base frame) from the renderer's labels on the noisy depth."""
     from ..grounding.model import part_space
-    from ..grounding.regions import region_indices, remove_outliers
+    from ..grounding.regions import complete_for_requests, region_indices, remove_outliers
     from ..scenes.render import backproject
     from ..vocabulary import load_vocabulary
     vocab = load_vocabulary()
@@ -101,6 +101,7 @@ def _ground_truth_clouds(frame, scene, regions):
     g = _CTX["grounder"]
     keep = remove_outliers(pts, g.outlier_k, g.outlier_std)
     pts, glob = pts[keep], glob[keep]
+    pts, glob, _ = complete_for_requests(pts, glob, space, cat, regions)   # as the grounder does
     out = []
     for r in regions:
         rp = pts[region_indices(pts, glob, space, cat, r)]

@@ -12,7 +12,7 @@ from ..cellconfig import CameraConfig
 from ..status import GraspNodesError, Status
 from ..vocabulary import Vocabulary, load_vocabulary
 from .model import part_space
-from .regions import RegionRequest, region_indices, remove_outliers
+from .regions import RegionRequest, complete_for_requests, region_indices, remove_outliers
 from .segment import SegmentConfig, segment_frame
 from .select import Instance, ObjectMatcher, select_target
 
@@ -135,6 +135,10 @@ class Grounder:
             raise GraspNodesError(Status.UNKNOWN_OBJECT, f"the {label_cat} cluster has too few "
                                   f"object points ({len(pts)})")
         cat = self.vocab.categories[label_cat]
+        # a repeated part split between the arms with one instance in view: the other inferred
+        # from the body's symmetry (appended points have no pixel)
+        pts, lab, n_inferred = complete_for_requests(pts, lab, self.space, cat, regs)
+        pix = np.concatenate([pix, np.full(n_inferred, -1, pix.dtype)])
         region_pts, region_masks = [], []
         for r in regs:
             idx = region_indices(pts, lab, self.space, cat, r, self.min_region_points)
@@ -142,15 +146,17 @@ class Grounder:
             idx = idx[rk]
             region_pts.append(pts[idx])
             m = np.zeros(H * W, bool)
-            m[pix[idx]] = True
+            m[pix[idx][pix[idx] >= 0]] = True
             region_masks.append(m.reshape(H, W))
         omask = np.zeros(H * W, bool)
-        omask[pix] = True
+        omask[pix[pix >= 0]] = True
         tm["regions"] = 1e3 * (time.perf_counter() - t)
         tm["total"] = 1e3 * (time.perf_counter() - t0)
         conf = float(probs[k][names.index(label_cat)])
         pred_name = names[int(np.argmax(probs[k]))]
         msg = f"{label_cat} ({conf:.2f}) with {len(pts)} points, {len(regs)} region(s)"
+        if n_inferred:
+            msg += f"; {n_inferred} points of an unseen instance inferred by symmetry"
         if pred_name != label_cat:
             msg += f"; the network's best guess was {pred_name} ({float(probs[k].max()):.2f})"
         return GroundingResult(Status.SUCCESS, msg, label_cat, conf, pts.astype(np.float32),

@@ -59,6 +59,31 @@ def principal_split(points: np.ndarray) -> np.ndarray:
     return half
 
 
+#: Components of a repeated part whose centroids lie closer than this are one instance (the two
+#: legs of one loop handle seen apart); two instances of the vocabulary's repeated parts (pot
+#: and tray handles) sit a body's width apart.
+INSTANCE_MERGE_M = 0.08
+
+
+def _merge_near_components(points: np.ndarray, lab: np.ndarray) -> np.ndarray:
+    """Relabel connected components so that those with centroids within
+    :data:`INSTANCE_MERGE_M` of each other (transitively) share a label (0..K-1)."""
+    k = int(lab.max()) + 1 if len(lab) else 0
+    if k < 2:
+        return lab
+    cent = np.stack([points[lab == i].mean(0) for i in range(k)])
+    parent = list(range(k))
+
+    def root(i):
+        while parent[i] != i:
+            i = parent[i]
+        return i
+    for i, j in cKDTree(cent).query_pairs(INSTANCE_MERGE_M):
+        parent[root(i)] = root(j)
+    roots = np.array([root(i) for i in range(k)])
+    return np.unique(roots, return_inverse=True)[1][lab]
+
+
 def split_instances(points: np.ndarray, voxel: float = 0.012) -> list[np.ndarray]:
     """Separate the points of a repeated part (a pot's two handles) into its instances:
     connected components on a voxel grid; when they do not separate into two big pieces,
@@ -67,7 +92,7 @@ def split_instances(points: np.ndarray, voxel: float = 0.012) -> list[np.ndarray
     n = len(points)
     if n == 0:
         return []
-    lab = voxel_components(points, voxel)
+    lab = _merge_near_components(points, voxel_components(points, voxel))
     counts = np.bincount(lab)
     big = np.flatnonzero(counts >= max(10, 0.05 * n))   # a far handle is often small in view
     if len(big) >= 2:
@@ -80,10 +105,95 @@ def split_instances(points: np.ndarray, voxel: float = 0.012) -> list[np.ndarray
             gap = cKDTree(sa).query(sb, k=1)[0].min()
         else:
             gap = 0.0
-        if gap < 0.02:
+        if gap < 0.02 or np.linalg.norm(sa.mean(0) - sb.mean(0)) < INSTANCE_MERGE_M:
             return [np.arange(n)]
         groups = [np.flatnonzero(half), np.flatnonzero(~half)]
     return sorted(groups, key=lambda g: -points[g, 1].mean())
+
+
+def fit_circle(xy: np.ndarray, refits: int = 2) -> tuple[np.ndarray, float, float]:
+    """Least-squares circle through (N,2) points (algebraic fit), refitted ``refits`` times
+    without the points off it by more than max(3 rms, 2 mm) (a handle labelled as body):
+    ``(centre (2,), radius, rms radial residual of the kept points)``. The visible arc of a
+    revolved body's side gives its axis."""
+    xy = np.asarray(xy, float)
+    if len(xy) < 3:
+        raise ValueError(f"a circle needs at least 3 points, got {len(xy)}")
+    keep = np.ones(len(xy), bool)
+    for it in range(refits + 1):
+        P = xy[keep]
+        sol = np.linalg.lstsq(np.c_[2.0 * P, np.ones(len(P))], (P ** 2).sum(1), rcond=None)[0]
+        c = sol[:2]
+        r = float(np.sqrt(max(sol[2] + c @ c, 0.0)))
+        res = np.abs(np.linalg.norm(xy - c, axis=1) - r)
+        rms = float(np.sqrt(np.mean(res[keep] ** 2)))
+        if it < refits:
+            nxt = res <= max(3.0 * rms, 0.002)
+            if nxt.sum() < 3 or np.array_equal(nxt, keep):
+                break
+            keep = nxt
+    return c, r, rms
+
+
+#: Completion of a repeated part by symmetry: the body's circle fit must be this tight (m), the
+#: visible instance this far off the axis (fraction of the radius), and a mirrored point counts
+#: as observed within this distance of an object point (m).
+SYMMETRY_MAX_RMS, SYMMETRY_MIN_OFFSET, SYMMETRY_TOL = 0.005, 0.5, 0.005
+
+
+def complete_repeated_part(points: np.ndarray, labels: np.ndarray, part_space: tuple[str, ...],
+                           category: Category, part: str) -> tuple[np.ndarray, np.ndarray]:
+    """Infer the unseen instance of a repeated part (a pot's second handle) from the body's
+    rotational symmetry, when the labels show only one: the body (its ``body`` points, else
+    every point not of the part) is fitted with a circle about a vertical axis, and the visible
+    instance is turned half a turn about that axis. Object points the turned instance lands on
+    are relabelled as the part (a handle the part network called body); turned points with no
+    object point near them (the handle hidden or cut from the view) are returned as inferred
+    points. Returns ``(labels (N,), inferred points (K,3))``; nothing changes when the part is
+    not repeated, shows two instances already, or the body is not round (fit residual above
+    :data:`SYMMETRY_MAX_RMS`)."""
+    none = labels, np.zeros((0, 3), points.dtype)
+    if part not in category.repeated or part not in part_space:
+        return none
+    pi = part_space.index(part)
+    idx = np.flatnonzero(labels == pi)
+    if len(idx) < 3 or len(split_instances(points[idx])) >= 2:
+        return none
+    body = labels == part_space.index("body") if "body" in category.parts else labels != pi
+    if body.sum() < 50:
+        return none
+    c, r, rms = fit_circle(points[body, :2])
+    vis = points[idx]
+    if rms > SYMMETRY_MAX_RMS or np.linalg.norm(vis[:, :2].mean(0) - c) < SYMMETRY_MIN_OFFSET * r:
+        return none
+    turned = vis.copy()
+    turned[:, :2] = 2.0 * c - vis[:, :2]
+    tree = cKDTree(points)
+    d, _ = tree.query(turned)
+    seen = np.unique(np.concatenate([np.asarray(n, np.int64) for n in
+                                     tree.query_ball_point(turned[d <= SYMMETRY_TOL], SYMMETRY_TOL)]
+                                    + [np.zeros(0, np.int64)]))
+    out = labels.copy()
+    out[seen] = pi
+    return out, turned[d > SYMMETRY_TOL]
+
+
+def complete_for_requests(points: np.ndarray, labels: np.ndarray, part_space: tuple[str, ...],
+                          category: Category, requests) -> tuple[np.ndarray, np.ndarray, int]:
+    """:func:`complete_repeated_part` for every repeated part that ``requests`` (RegionRequest)
+    split between two arms: ``(points (N+K,3), labels (N+K,), K)``, the inferred points
+    appended after the observed ones, labelled as their part."""
+    parts = {r.part for r in requests if r.part and r.split and r.part_instance < 0}
+    added = []
+    for part in sorted(parts):
+        labels, extra = complete_repeated_part(points, labels, part_space, category, part)
+        if len(extra):
+            added.append((extra, part_space.index(part)))
+    if not added:
+        return points, labels, 0
+    extra = np.vstack([e for e, _ in added]).astype(points.dtype)
+    return (np.vstack([points, extra]),
+            np.concatenate([labels] + [np.full(len(e), k, labels.dtype) for e, k in added]), len(extra))
 
 
 def region_indices(points: np.ndarray, labels: np.ndarray, part_space: tuple[str, ...],

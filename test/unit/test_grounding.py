@@ -9,6 +9,7 @@ from grasp_nodes.cellconfig import load_cell_config
 from grasp_nodes.grounding import (Grounder, Instance, ObjectMatcher, RegionRequest, colour_name,
                                    principal_split, region_indices, remove_outliers, segment_frame,
                                    select_target, split_instances)
+from grasp_nodes.grounding.regions import complete_for_requests, complete_repeated_part, fit_circle
 from grasp_nodes.grounding.model import (GroundingNet, NetConfig, load_checkpoint, part_mask_table,
                                          part_space, point_features, save_checkpoint)
 from grasp_nodes.grounding.segment import voxel_components
@@ -92,6 +93,69 @@ def test_split_instances_orders_by_y():
     b = rng.normal(size=(150, 3)) * 0.01 + [0.7, 0.15, 0.0]
     g = split_instances(np.concatenate([a, b]))
     assert len(g) == 2 and np.all(g[0] >= 200) and np.all(g[1] < 200)
+
+
+def test_split_instances_merges_the_legs_of_one_handle():
+    rng = np.random.default_rng(5)
+    leg1 = rng.normal(size=(80, 3)) * 0.003 + [0.7, -0.15, 0.0]
+    leg2 = rng.normal(size=(80, 3)) * 0.003 + [0.7, -0.19, 0.0]    # 4 cm apart: one handle
+    assert len(split_instances(np.concatenate([leg1, leg2]))) == 1
+    far = rng.normal(size=(80, 3)) * 0.003 + [0.7, 0.15, 0.0]       # the other handle
+    g = split_instances(np.concatenate([leg1, leg2, far]))
+    assert len(g) == 2 and set(g[0]) == set(range(160, 240)) and len(g[1]) == 160
+
+
+def _pot_cloud(rng, both_handles: bool, handle_b_label: str = "handle"):
+    """Front arc of a round body (r 0.125 m about (0.7, 0)) and handles at y = +-0.15."""
+    space = part_space(VOCAB)
+    t = rng.uniform(np.pi / 2 + 0.3, 3 * np.pi / 2 - 0.3, 3000)      # the side facing -x
+    z = rng.uniform(0.0, 0.12, 3000)
+    body = np.c_[0.7 + 0.125 * np.cos(t), 0.125 * np.sin(t), z]
+    h_a = rng.normal(size=(60, 3)) * [0.004, 0.01, 0.004] + [0.7, -0.15, 0.1]
+    h_b = h_a * [-1, -1, 1] + [1.4, 0, 0] + rng.normal(size=(60, 3)) * 0.001   # half a turn
+    pts = np.concatenate([body, h_a] + ([h_b] if both_handles else []))
+    lab = np.full(len(pts), space.index("body"))
+    lab[3000:3060] = space.index("handle")
+    if both_handles:
+        lab[3060:] = space.index(handle_b_label)
+    return space, pts, lab
+
+
+def test_fit_circle_on_an_arc():
+    t = np.linspace(0.2, 2.0, 200)
+    c, r, rms = fit_circle(np.c_[0.3 + 0.1 * np.cos(t), -0.2 + 0.1 * np.sin(t)])
+    assert np.allclose(c, [0.3, -0.2], atol=1e-9) and r == pytest.approx(0.1) and rms < 1e-9
+    with pytest.raises(ValueError):
+        fit_circle(np.zeros((2, 2)))
+
+
+def test_complete_repeated_part_infers_the_unseen_handle():
+    pot = VOCAB.categories["pot"]
+    rng = np.random.default_rng(6)
+    space, pts, lab = _pot_cloud(rng, both_handles=False)
+    lab2, extra = complete_repeated_part(pts, lab, space, pot, "handle")
+    assert np.array_equal(lab2, lab) and len(extra) == 60
+    assert np.allclose(extra.mean(0), [0.7, 0.15, 0.1], atol=0.005)   # half a turn about the axis
+    P, L, k = complete_for_requests(pts, lab, space, pot, [RegionRequest("handle", "half_a"),
+                                                           RegionRequest("handle", "half_b")])
+    assert k == 60 and len(P) == len(pts) + 60
+    a = region_indices(P, L, space, pot, RegionRequest("handle", "half_a"))
+    b = region_indices(P, L, space, pot, RegionRequest("handle", "half_b"))
+    assert P[a, 1].mean() > 0.1 and P[b, 1].mean() < -0.1               # one handle per arm
+    # the other handle seen but called body: relabelled, nothing inferred
+    space, pts, lab = _pot_cloud(rng, both_handles=True, handle_b_label="body")
+    lab2, extra = complete_repeated_part(pts, lab, space, pot, "handle")
+    assert len(extra) == 0 and (lab2[3060:] == space.index("handle")).mean() > 0.5
+    assert (lab2[:3000] == space.index("handle")).sum() < 30            # the body stays body
+    # both handles labelled: unchanged; a part that is not repeated: unchanged
+    space, pts, lab = _pot_cloud(rng, both_handles=True)
+    for cat, part in ((pot, "handle"), (VOCAB.categories["mug"], "handle")):
+        lab2, extra = complete_repeated_part(pts, lab, space, cat, part)
+        assert np.array_equal(lab2, lab) and len(extra) == 0
+    # a body that is not round (a box's side): no symmetry to use
+    space, pts, lab = _pot_cloud(rng, both_handles=False)
+    pts[:3000, 0] = 0.6
+    assert len(complete_repeated_part(pts, lab, space, pot, "handle")[1]) == 0
 
 
 def test_region_indices_statuses():
