@@ -38,6 +38,11 @@ __all__ = ["langevin_se3", "generate", "ranked", "Candidates", "SamplerConfig", 
            "EmptyCloudError", "NonFiniteCloudError", "PartNotOnObjectError"]
 
 
+#: When fewer than this fraction of the samples meet the calibrated global-energy threshold,
+#: that fraction (lowest energy first) is kept for the geometric filters instead.
+ENERGY_RELAX_QUANTILE = 0.25
+
+
 @dataclass(frozen=True)
 class SamplerConfig:
     steps_per_level: int = 3          # x 20 levels = 60 annealed steps
@@ -108,6 +113,7 @@ class Candidates:
     n_sampled: int = 0
     sample_s: float = 0.0
     relaxed: bool = False     # True: no grasp met the part-energy threshold; ranked by part energy
+    energy_relaxed: bool = False   # True: too few met the global threshold; the best quarter kept
     # how many of the sampled grasps each filter removed, in filter order: "energy" (global
     # threshold or non-finite), "part_contact" (fingers not both on the part), "collision"
     # (open gripper meets the cloud), "part_energy" (above the part threshold)
@@ -119,7 +125,7 @@ class Candidates:
     def top(self, k: int) -> "Candidates":
         return Candidates(self.poses[:k], self.widths[:k], self.global_energy[:k],
                           self.part_energy[:k], self.disc_score[:k], self.n_sampled, self.sample_s, self.relaxed,
-                          self.rejected)
+                          self.energy_relaxed, self.rejected)
 
     def why_none(self) -> str:
         """The filter that removed most samples, for a NO_GRASP message ('' when some survived)."""
@@ -215,7 +221,7 @@ def generate(model, object_cloud, part_cloud=None, num_samples: int = 128, seed:
     # contacts and widths on the object cloud densified by the part points: the object cloud is
     # downsampled for the network (1024 points: ~1 cm apart on a pot), the part cloud is not
     surface = obj if part is None else np.vstack([obj, part])
-    relaxed = False
+    relaxed = energy_relaxed = False
     rejected: dict = {}
 
     def drop(name, keep):
@@ -226,7 +232,14 @@ def generate(model, object_cloud, part_cloud=None, num_samples: int = 128, seed:
         extra = getattr(model, "checkpoint_extra", {}) or {}
         gt = cfg.global_threshold if cfg.global_threshold is not None else extra.get("global_threshold", np.inf)
         pt = cfg.part_threshold if cfg.part_threshold is not None else extra.get("part_threshold", np.inf)
-        drop("energy", eg <= gt)
+        e_ok = eg <= gt
+        if (ok & e_ok).sum() < ENERGY_RELAX_QUANTILE * ok.sum():
+            # a cloud unlike the training clouds (a shape family the model has not seen) puts
+            # (nearly) every sample above the calibrated threshold: keep the lowest-energy
+            # quarter and let the geometric filters and the planner's screen judge them
+            energy_relaxed = True
+            e_ok = eg <= np.quantile(eg[ok], ENERGY_RELAX_QUANTILE)
+        drop("energy", e_ok)
         rejected["energy"] = int(num_samples - ok.sum())     # the non-finite ones too
         if part is not None and (not guided or cfg.part_geometric_filter):
             # contact tolerance follows the part cloud's density (a far handle is sparse)
@@ -256,4 +269,4 @@ def generate(model, object_cloud, part_cloud=None, num_samples: int = 128, seed:
         idx_order = np.argsort(ep[idx], kind="stable")
         idx, widths, score = idx[idx_order], widths[idx_order], score[idx_order]
     return Candidates(poses[idx], widths, eg[idx].astype(np.float64), ep[idx].astype(np.float64),
-                      score, num_samples, time.perf_counter() - t0, relaxed, rejected)
+                      score, num_samples, time.perf_counter() - t0, relaxed, energy_relaxed, rejected)

@@ -42,7 +42,8 @@ def generate_candidates(model, object_points: np.ndarray, region_points: np.ndar
     o = ranked(c, int(num_returned) or None)
     score = np.nan_to_num(np.asarray(c.disc_score, float), nan=0.0)
     return ArmCandidates(c.poses[o], c.widths[o], c.global_energy[o], c.part_energy[o], score[o],
-                         {"n_sampled": c.n_sampled, "sample_s": c.sample_s, "relaxed": c.relaxed, "mode": mode})
+                         {"n_sampled": c.n_sampled, "sample_s": c.sample_s, "relaxed": c.relaxed,
+                          "energy_relaxed": c.energy_relaxed, "mode": mode})
 
 
 def pair_config_for(base: PairConfig, collision_margin_m: float, max_global_energy: float = 0.0,

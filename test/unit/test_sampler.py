@@ -187,14 +187,30 @@ def test_widths_on_a_large_cloud_equal_the_dense_computation():
 
 def test_collision_filter_keeps_only_grasps_clear_of_the_cloud(model):
     """An untrained model puts many grasps through the box: the filter drops exactly those
-    whose open gripper meets the (prepared) cloud; the rest come back."""
+    whose gripper, opened to the grasp's width, meets the (prepared) cloud; the rest come back."""
     g = load_gripper("baxter_electric")
     cloud = _box_cloud()
     off = generate(model, cloud, None, num_samples=64, seed=5, cfg=SamplerConfig(cloud_collision_filter=False))
     on = generate(model, cloud, None, num_samples=64, seed=5)
-    free = cloud_collision_free(off.poses, g.max_width, prepare_cloud(cloud, "o", np.random.default_rng(5)), g)
+    prepared = prepare_cloud(cloud, "o", np.random.default_rng(5))
+    free = cloud_collision_free(off.poses, grasp_widths(off.poses, prepared, g), prepared, g)
     assert 0 < len(on) < len(off) and len(on) == int(free.sum())
     np.testing.assert_allclose(on.poses, off.poses[free])
+
+
+def test_energy_threshold_relaxes_to_the_best_quarter(model):
+    """A cloud the model scores above its calibrated threshold everywhere keeps the
+    lowest-energy quarter for the geometric filters (flagged); a threshold most samples meet
+    changes nothing."""
+    cloud = _box_cloud()
+    kw = dict(num_samples=64, seed=5)
+    strict = generate(model, cloud, None, cfg=SamplerConfig(cloud_collision_filter=False,
+                                                            global_threshold=-1e9), **kw)
+    assert strict.energy_relaxed and strict.rejected["energy"] == 48 and len(strict) == 16
+    every = generate(model, cloud, None, cfg=SamplerConfig(cloud_collision_filter=False,
+                                                           global_threshold=1e9), **kw)
+    assert not every.energy_relaxed and len(every) == 64
+    np.testing.assert_allclose(strict.poses, every.poses[:16])     # the 16 lowest energies
 
 
 def test_part_contact_needs_the_contact_inside_the_pad():
