@@ -51,6 +51,8 @@ instruction_parser:
       api_key_env: OPENAI_API_KEY
       timeout_s: 10.0            # set
       retries: 1                 # set
+      proxy: ""                  # '' = direct (http(s)_proxy of the environment is ignored)
+      allow_insecure_http: false # plain http only to loopback unless true
 part_grounding:
   ros__parameters:
     grounding:

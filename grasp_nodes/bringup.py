@@ -16,6 +16,7 @@ import sys
 import time
 from pathlib import Path
 
+from .checkpoints import FORCE_VAR
 from .paths import config_dir
 
 # (executable, namespace) of the full graph, in start order.
@@ -45,10 +46,11 @@ def executable(name: str) -> str:
 def graph_env_vars() -> dict[str, str]:
     """The environment every node process of the graph gets (bringup and the launch file alike):
     localhost discovery, the Fast DDS profile (16 MiB shared memory: lossless 640x480 images),
-    offline model hubs, unbuffered logs."""
+    offline model hubs, unbuffered logs, weights-only checkpoint loading (grasp_nodes.checkpoints)."""
     return {"ROS_AUTOMATIC_DISCOVERY_RANGE": "LOCALHOST",
             "FASTRTPS_DEFAULT_PROFILES_FILE": str(config_dir() / "dds" / "fastdds_localhost.xml"),
-            "HF_HUB_OFFLINE": "1", "TRANSFORMERS_OFFLINE": "1", "PYTHONUNBUFFERED": "1"}
+            "HF_HUB_OFFLINE": "1", "TRANSFORMERS_OFFLINE": "1", "PYTHONUNBUFFERED": "1",
+            FORCE_VAR: "1"}
 
 
 def graph_env(domain_id: int, base: dict | None = None) -> dict:

@@ -39,6 +39,15 @@ def _dump(data) -> str:
     return yaml.dump(data, Dumper=_NoAliasDumper, sort_keys=False)
 
 
+def _reason(e: BaseException) -> str:
+    """What went wrong reading a file, without any of its content: a parser's message can quote
+    the bytes it read (MCAP's "invalid magic: (83, 69, ...)", YAML's problem snippet), and these
+    messages reach logs and /rosout. The exception's type, and a YAML error's position."""
+    mark = getattr(e, "problem_mark", None)
+    where = f" at line {mark.line + 1}, column {mark.column + 1}" if mark is not None else ""
+    return f"{type(e).__name__}{where}"
+
+
 class BagError(RuntimeError):
     """A bag could not be read or written: missing/corrupt files, unknown schema or topic."""
 
@@ -272,9 +281,9 @@ class BagReader:
                 info = yaml.safe_load(meta.read_text(encoding="utf-8"))["rosbag2_bagfile_information"]
                 files = [p / f for f in info["relative_file_paths"]]
             except (KeyError, TypeError, yaml.YAMLError) as e:
-                raise BagError(f"bag {p}: unreadable metadata.yaml ({e})") from None
+                raise BagError(f"bag {p}: unreadable metadata.yaml ({_reason(e)})") from None
             if info.get("storage_identifier") != "mcap":
-                raise BagError(f"bag {p}: storage {info.get('storage_identifier')!r} is not mcap")
+                raise BagError(f"bag {p}: its storage is not mcap (only MCAP bags are read)")
         else:
             files = [p]
         for f in files:
@@ -325,7 +334,8 @@ class BagReader:
             raise
         except Exception as e:  # noqa: BLE001 - any decoder failure means a corrupt file
             if not self.topics:
-                raise BagError(f"bag {self.path}: {f.name} is not a readable MCAP file ({err or e})") from None
+                raise BagError(f"bag {self.path}: {f.name} is not a readable MCAP file "
+                               f"({_reason(err or e)})") from None
 
     @staticmethod
     def _iter_file(f: Path, topics, linear: bool = False):
@@ -362,7 +372,7 @@ class BagReader:
                     yield BagMessage(ch.topic, sch.name if sch else "", msg.log_time, bytes(msg.data))
             except (McapError, ValueError, EOFError, KeyError, OSError, struct.error) as e:
                 if complete:
-                    raise BagError(f"bag {self.path}: {f.name} is corrupt ({e})") from None
+                    raise BagError(f"bag {self.path}: {f.name} is corrupt ({_reason(e)})") from None
                 # truncated tail: everything before it was yielded
 
     @property

@@ -21,6 +21,7 @@ import torch
 import torch.nn as nn
 import torch.nn.functional as F
 
+from ..checkpoints import load_state
 from ..vocabulary import Vocabulary
 
 BACKGROUND = "background"
@@ -194,7 +195,7 @@ def load_checkpoint(path, vocab: Vocabulary, device: str = "cpu") -> tuple[Groun
         raise FileNotFoundError(
             f"grounding checkpoint {p} not found; make it with "
             f"`python scripts/train_grounding.py` (see docs/grounding.md)")
-    ck = torch.load(p, map_location=device, weights_only=False)
+    ck = load_state(p, device)
     if list(ck["categories"]) != list(vocab.category_names) or list(ck["parts"]) != list(part_space(vocab)):
         raise ValueError(f"checkpoint {p} was trained for categories {ck['categories']} / parts "
                          f"{ck['parts']}, the vocabulary has {list(vocab.category_names)} / "

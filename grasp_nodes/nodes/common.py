@@ -13,6 +13,7 @@ from rclpy.executors import ExternalShutdownException, MultiThreadedExecutor, Si
 from rclpy.node import Node
 from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy, qos_profile_sensor_data
 
+from ..checkpoints import enforce_weights_only
 from ..cellconfig import CameraMount, TableConfig, cell_parameters, table_from_params
 from ..conversions import ConversionError
 from ..status import GraspNodesError, Status
@@ -25,6 +26,11 @@ RELIABLE_QOS = QoSProfile(depth=10, reliability=ReliabilityPolicy.RELIABLE)
 # of a busy node would lose its request silently).
 SERVICE_QOS = QoSProfile(depth=100, reliability=ReliabilityPolicy.RELIABLE,
                          durability=DurabilityPolicy.VOLATILE, history=HistoryPolicy.KEEP_LAST)
+# A service that takes every request at once and answers what it cannot queue with BUSY
+# (plan_grasp): the DDS queues on both sides only hold a burst between two takes, and the
+# responses of that burst, so make them deep enough that DDS never drops one of a burst.
+ADMISSION_QOS = QoSProfile(depth=1000, reliability=ReliabilityPolicy.RELIABLE,
+                           durability=DurabilityPolicy.VOLATILE, history=HistoryPolicy.KEEP_LAST)
 
 
 class ConfigError(ValueError):
@@ -173,21 +179,27 @@ def guarded(node: Node, response_cls, fill: Callable[[Any, Any], None]):
     def callback(request, response):
         try:
             fill(request, response)
-        except GraspNodesError as e:
-            response.status = int(e.status)
-            response.message = e.message
-            if e.status == Status.INVALID_REQUEST:
-                node.get_logger().warning(f"invalid request: {e.message}")
-        except ConversionError as e:
-            response.status = int(Status.INVALID_REQUEST)
-            response.message = str(e)
-            node.get_logger().warning(f"invalid request: {e}")
         except Exception as e:  # noqa: BLE001 - the callback boundary must answer
-            node.get_logger().error(f"internal error: {e}\n{traceback.format_exc()}")
-            response.status = int(Status.INTERNAL)
-            response.message = f"internal error: {type(e).__name__}: {e}"
+            answer_error(node, response, e)
         return response
     return callback
+
+
+def answer_error(node: Node, response, e: Exception) -> None:
+    """Set ``response.status``/``message`` for an exception caught at a callback boundary
+    (the mapping of :func:`guarded`: domain error -> its status, ConversionError ->
+    INVALID_REQUEST, anything else -> INTERNAL with its traceback in the log)."""
+    if isinstance(e, GraspNodesError):
+        response.status, response.message = int(e.status), e.message
+        if e.status == Status.INVALID_REQUEST:
+            node.get_logger().warning(f"invalid request: {e.message}")
+    elif isinstance(e, ConversionError):
+        response.status, response.message = int(Status.INVALID_REQUEST), str(e)
+        node.get_logger().warning(f"invalid request: {e}")
+    else:
+        node.get_logger().error(f"internal error: {e}\n{''.join(traceback.format_exception(e))}")
+        response.status = int(Status.INTERNAL)
+        response.message = f"internal error: {type(e).__name__}: {e}"
 
 
 def run(node_factory: Callable[[], Node], multithreaded: bool | int = False, after_spin: Callable[[Node], int] | None = None,
@@ -197,6 +209,7 @@ def run(node_factory: Callable[[], Node], multithreaded: bool | int = False, aft
     # SIGUSR1 dumps every thread's stack to stderr (the node's log): how a node that does not
     # exit at shutdown shows where it hangs (bringup's Graph.stop sends it before SIGKILL)
     faulthandler.register(signal.SIGUSR1, all_threads=True)
+    enforce_weights_only()     # no torch.load in a node process unpickles code (grasp_nodes.checkpoints)
     rclpy.init(args=args)
     node = None
     code = 0

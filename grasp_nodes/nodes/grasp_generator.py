@@ -17,6 +17,7 @@ from rclpy.callback_groups import MutuallyExclusiveCallbackGroup
 from rclpy.node import Node
 
 from .. import conversions as cv
+from ..checkpoints import weights_only_loads
 from ..diffusion.model import load_generator
 from ..diffusion.sampler import SamplerConfig
 from ..planning.local import generate_candidates
@@ -35,6 +36,7 @@ class GeneratorConfig:
     max_samples: int
     num_threads: int
     collision_filter: bool
+    base_frame: str
 
     def validate(self) -> "GeneratorConfig":
         if self.device not in ("cpu", "cuda") and not self.device.startswith("cuda:"):
@@ -64,6 +66,7 @@ class GraspGenerator(Node):
             collision_filter=params.dynamic("collision_filter", "drop grasps whose open gripper meets the "
                                             "object cloud", field="collision_filter",
                                             apply=self._set_collision_filter),
+            base_frame=params.read_only("base_frame", "frame the clouds (and so the poses) must be in"),
         ).validate()
         self.sampler_cfg = SamplerConfig(cloud_collision_filter=bool(self.cfg.collision_filter))
         arm = self.cfg.arm or ("right" if "right" in self.get_namespace() else "left")
@@ -72,7 +75,8 @@ class GraspGenerator(Node):
             torch.set_num_threads(self.cfg.num_threads)
         path = project_root() / self.cfg.checkpoint if not self.cfg.checkpoint.startswith("/") else self.cfg.checkpoint
         try:
-            self.model = load_generator(path, self.cfg.device)
+            with weights_only_loads():        # a replaced weights file cannot run code here
+                self.model = load_generator(path, self.cfg.device)
         except (FileNotFoundError, ValueError) as e:
             raise ConfigError(str(e)) from None
         self._lock = threading.Lock()
@@ -91,7 +95,11 @@ class GraspGenerator(Node):
             raise RequestError(f"num_samples must be in 1..{cfg.max_samples}, got {request.num_samples}")
         if request.arm not in ARM_NAME:
             raise RequestError(f"arm must be Arm.LEFT or Arm.RIGHT, got {request.arm}")
+        if request.arm != self.arm_id:
+            raise RequestError(f"this generator serves the {ARM_NAME[self.arm_id]} arm, the request is for the "
+                               f"{ARM_NAME[request.arm]} arm")
         frame = request.object_cloud.header.frame_id
+        cv.check_frame(frame, cfg.base_frame, "object cloud")
         obj = cv.cloud_to_numpy(request.object_cloud, drop_invalid=False, max_points=MAX_REQUEST_POINTS)
         part = None
         if request.region_cloud.width * request.region_cloud.height > 0:

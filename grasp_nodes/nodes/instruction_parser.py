@@ -13,6 +13,7 @@ from rclpy.node import Node
 
 from .. import conversions as cv
 from ..parsing import BACKENDS, VLMBackend, make_parser
+from ..parsing.vlm import endpoint_opener
 from ..status import Status
 from ..vocabulary import load_vocabulary
 from .common import SERVICE_QOS, ConfigError, NodeParameters, RequestError, guarded, run
@@ -29,12 +30,17 @@ class ParserConfig:
     api_key_env: str
     timeout_s: float
     retries: int
+    proxy: str
+    allow_insecure_http: bool
 
     def validate(self) -> "ParserConfig":
         if self.backend not in BACKENDS:
             raise ConfigError(f"backend must be one of {BACKENDS}, got {self.backend!r}")
-        if self.backend == "vlm" and not self.endpoint.startswith(("http://", "https://")):
-            raise ConfigError(f"vlm.endpoint must be an http(s) URL, got {self.endpoint!r}")
+        if self.backend == "vlm":
+            try:
+                endpoint_opener(self.endpoint, self.proxy, self.allow_insecure_http)
+            except ValueError as e:
+                raise ConfigError(f"vlm.endpoint: {e}") from None
         if not self.timeout_s > 0 or self.retries < 0:
             raise ConfigError("vlm.timeout_s must be > 0 and vlm.retries >= 0")
         return self
@@ -57,6 +63,10 @@ class InstructionParser(Node):
                                      float_range=(0.1, 120.0)),
             retries=params.dynamic("vlm.retries", "retries before falling back", field="retries",
                                    apply=lambda v: self._set_backend("retries", int(v)), int_range=(0, 10)),
+            proxy=params.read_only("vlm.proxy", "'' = connect directly, ignoring http(s)_proxy; else an http(s) "
+                                   "proxy URL, used for an https endpoint only"),
+            allow_insecure_http=params.read_only("vlm.allow_insecure_http", "allow plain http to a host that "
+                                                 "is not loopback (the API key would cross the network in clear)"),
         ).validate()
         try:
             vocab = load_vocabulary(self.cfg.vocabulary_path or None)
@@ -65,7 +75,8 @@ class InstructionParser(Node):
         kw = {"vocabulary": vocab}
         if self.cfg.backend == "vlm":
             kw.update(endpoint=self.cfg.endpoint, model=self.cfg.model, api_key_env=self.cfg.api_key_env,
-                      timeout_s=self.cfg.timeout_s, retries=self.cfg.retries)
+                      timeout_s=self.cfg.timeout_s, retries=self.cfg.retries, proxy=self.cfg.proxy,
+                      allow_insecure_http=self.cfg.allow_insecure_http)
         self.parser = make_parser(self.cfg.backend, **kw)
         self.parser.warm_up()
         self.create_service(ParseInstruction, "parse_instruction",

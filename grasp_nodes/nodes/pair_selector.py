@@ -7,6 +7,8 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
+import numpy as np
+
 from grasp_msgs.srv import SelectGraspPair
 from rclpy.callback_groups import MutuallyExclusiveCallbackGroup
 from rclpy.node import Node
@@ -64,10 +66,13 @@ class PairSelector(Node):
         right = cv.grasps_to_arrays(request.right_candidates)
         cloud = cv.cloud_to_numpy(request.object_cloud, drop_invalid=False)
         frame = request.object_cloud.header.frame_id
-        for side in (left, right):
+        for name, side, arm in (("left", left, Arm.LEFT), ("right", right, Arm.RIGHT)):
             if side["frame_id"] and side["frame_id"] != frame:
                 raise GraspNodesError(Status.INVALID_REQUEST,
                                       f"candidates in frame {side['frame_id']!r}, cloud in {frame!r}")
+            wrong = int(np.count_nonzero(side["arm"] != arm))
+            if wrong:
+                raise RequestError(f"{wrong} of the {name}_candidates are not for the {name} arm (Grasp.arm)")
         if not 0 <= request.object_mass_kg < 100:
             raise RequestError(f"object_mass_kg must be in [0, 100) kg, got {request.object_mass_kg}")
         if not 1 <= request.max_results <= 1000:

@@ -26,11 +26,16 @@ from sensor_msgs.msg import CameraInfo, Image
 from tf2_msgs.msg import TFMessage
 
 from .. import conversions as cv
+from ..checkpoints import weights_only_loads
 from ..cellconfig import CameraConfig, CameraMount
 from ..status import GraspNodesError, Status
+from ..textcheck import text_error
 from .common import LATCHED_QOS, SENSOR_QOS, SERVICE_QOS, ConfigError, NodeParameters, RequestError, guarded, run
 
 
+MAX_NAME = 200              # characters of an object, colour, position, part or split name
+MAX_REGIONS = 16
+MAX_FRAME_AGE_S = 3600.0
 # A tf2 listener's /tf_static QoS: latched, deep enough for every static broadcaster.
 TF_STATIC_LISTENER_QOS = QoSProfile(depth=100, reliability=ReliabilityPolicy.RELIABLE,
                                     durability=DurabilityPolicy.TRANSIENT_LOCAL)
@@ -166,8 +171,9 @@ class PartGrounding(Node):
         self._T_source = "parameters"
         try:
             from ..grounding import Grounder
-            self.grounder = Grounder(checkpoint=self.cfg.checkpoint, device=self.cfg.device,
-                                     table_height_hint=self.cfg.table_height_hint)
+            with weights_only_loads():        # a replaced weights file cannot run code here
+                self.grounder = Grounder(checkpoint=self.cfg.checkpoint, device=self.cfg.device,
+                                         table_height_hint=self.cfg.table_height_hint)
         except (FileNotFoundError, ValueError) as e:
             raise ConfigError(str(e)) from None
         self.grounder.matcher.parser.warm_up()
@@ -226,7 +232,25 @@ class PartGrounding(Node):
             self.get_logger().info(f"camera pose {self.cfg.base_frame} <- {self.cfg.camera.frame} from {source}")
         self._T_base_camera, self._T_source = T, source
 
+    @staticmethod
+    def _check_request(request) -> None:
+        """INVALID_REQUEST for a name with control characters or over MAX_NAME characters, or a
+        frame age that is negative, NaN or infinite (0 = any age)."""
+        names = [("object", request.object), ("colour", request.colour), ("position", request.position)]
+        for k, r in enumerate(request.regions):
+            names += [(f"regions[{k}].part", r.part), (f"regions[{k}].split", r.split)]
+        for field, value in names:
+            why = text_error(value, field, MAX_NAME)
+            if why is not None:
+                raise RequestError(why)
+        if len(request.regions) > MAX_REGIONS:
+            raise RequestError(f"{len(request.regions)} regions, more than {MAX_REGIONS}")
+        if not 0.0 <= request.max_frame_age_s <= MAX_FRAME_AGE_S:
+            raise RequestError(f"max_frame_age_s must be in [0, {MAX_FRAME_AGE_S:g}] s (0 = any age), "
+                               f"got {request.max_frame_age_s}")
+
     def _ground(self, request, response) -> None:
+        self._check_request(request)
         frame = self.sync.get()
         if frame is None:
             raise GraspNodesError(Status.NO_DATA, "no synchronised colour/depth/camera_info frame received yet")

@@ -17,6 +17,7 @@ import unicodedata
 from dataclasses import dataclass, field
 
 from ..status import Status
+from ..textcheck import text_error
 from ..vocabulary import Category, Vocabulary, load_vocabulary
 from . import lexicon as L
 from .embedding import CachedEmbedder, Embedder, MiniLMEmbedder, PhraseIndex
@@ -254,15 +255,9 @@ class EmbeddedParser:
 
     # ------------------------------------------------------------------ stages
     def _validate(self, text) -> str | ParseResult:
-        if not isinstance(text, str):
-            return failure(Status.INVALID_REQUEST, f"instruction must be a string, got {type(text).__name__}")
-        if len(text) > self.max_chars:
-            return failure(Status.INVALID_REQUEST,
-                           f"instruction too long ({len(text)} characters > {self.max_chars})")
-        bad = [c for c in text if unicodedata.category(c) in ("Cc", "Cs") and c not in "\t\n\r"]
-        if bad:
-            return failure(Status.INVALID_REQUEST,
-                           f"instruction contains {len(bad)} control character(s), e.g. {bad[0]!r}")
+        why = text_error(text, "instruction", self.max_chars, whitespace=True)
+        if why is not None:
+            return failure(Status.INVALID_REQUEST, why)
         text = "".join(c for c in text if unicodedata.category(c) != "Cf")
         if not text.strip():
             return failure(Status.INVALID_REQUEST, "empty instruction")

@@ -6,6 +6,13 @@ failure (connection refused, timeout, HTTP error, malformed JSON, out-of-vocabul
 the embedded parser answers instead and the result says so (``backend`` =
 "vlm->embedded fallback" and a "VLM fallback: ..." prefix in ``message``).
 Only the standard library (urllib) is used.
+
+Where the request (and its ``Authorization`` header) may go: to the configured endpoint only.
+Proxy settings of the environment (``http_proxy``, ``https_proxy``, ``all_proxy``) are ignored;
+a proxy is used only when ``proxy`` names one, and then only for an https endpoint (the proxy
+sees a CONNECT, the key travels inside TLS). Redirects are not followed (urllib would resend the
+key to the new host): a 3xx is a failure. Plain http is refused for a host that is not loopback
+unless ``allow_insecure_http`` (the key would cross the network in clear).
 """
 from __future__ import annotations
 
@@ -13,8 +20,10 @@ import json
 import logging
 import os
 import socket
+import ipaddress
 import time
 import urllib.error
+import urllib.parse
 import urllib.request
 
 from ..status import Status
@@ -29,6 +38,44 @@ FALLBACK = "vlm->embedded fallback"
 
 class VLMError(Exception):
     """The server could not give a usable answer (the reason goes into the fallback message)."""
+
+
+def is_loopback(host: str) -> bool:
+    """``localhost`` or a loopback address (127.0.0.0/8, ::1)."""
+    if host.lower() in ("localhost", "localhost."):
+        return True
+    try:
+        return ipaddress.ip_address(host).is_loopback
+    except ValueError:
+        return False
+
+
+class _NoRedirect(urllib.request.HTTPRedirectHandler):
+    """A redirect is an error: following it would resend the Authorization header elsewhere."""
+
+    def redirect_request(self, req, fp, code, msg, headers, newurl):
+        raise VLMError(f"redirect refused (HTTP {code} to another location)")
+
+
+def endpoint_opener(url: str, proxy: str = "", allow_insecure_http: bool = False):
+    """The urllib opener for ``url``: no environment proxies, no redirects, plain http only to
+    loopback unless allowed, ``proxy`` (an http(s) URL) only for an https endpoint.
+    ValueError for a combination that could leak the key."""
+    parts = urllib.parse.urlsplit(url)
+    if parts.scheme not in ("http", "https") or not parts.hostname:
+        raise ValueError(f"endpoint must be an http(s) URL with a host, got {url!r}")
+    if parts.scheme == "http" and not is_loopback(parts.hostname) and not allow_insecure_http:
+        raise ValueError(f"endpoint {url!r} is plain http to a host that is not loopback: the API key would "
+                         f"cross the network in clear (use https, or set allow_insecure_http)")
+    proxies = {}
+    if proxy:
+        if not proxy.startswith(("http://", "https://")):
+            raise ValueError(f"proxy must be an http(s) URL, got {proxy!r}")
+        if parts.scheme != "https":
+            raise ValueError("a proxy is used only for an https endpoint (it would read the key of an http one)")
+        proxies = {"https": proxy}
+    # an explicit ProxyHandler replaces the one build_opener would make from the environment
+    return urllib.request.build_opener(urllib.request.ProxyHandler(proxies), _NoRedirect())
 
 
 def response_schema(vocab: Vocabulary) -> dict:
@@ -78,6 +125,9 @@ class VLMBackend:
     model:       model name sent to the server
     api_key_env: NAME of the environment variable holding the API key (None: no auth header)
     timeout_s:   per-attempt socket timeout (seconds); retries: extra attempts after a failure
+    proxy:       '' = connect directly (environment proxies are ignored), else an http(s) proxy
+                 URL used for an https endpoint
+    allow_insecure_http: allow plain http to a host that is not loopback
     """
 
     name = "vlm"
@@ -85,7 +135,7 @@ class VLMBackend:
     def __init__(self, endpoint: str = "http://127.0.0.1:8000/v1", model: str = "gpt-4o",
                  api_key_env: str | None = None, timeout_s: float = 10.0, retries: int = 1,
                  vocabulary: Vocabulary | None = None, fallback: EmbeddedParser | None = None,
-                 embedder=None, temperature: float = 0.0):
+                 embedder=None, temperature: float = 0.0, proxy: str = "", allow_insecure_http: bool = False):
         if not endpoint or not endpoint.startswith(("http://", "https://")):
             raise ValueError(f"endpoint must be an http(s) URL, got {endpoint!r}")
         if timeout_s <= 0:
@@ -94,6 +144,7 @@ class VLMBackend:
             raise ValueError("retries must be >= 0")
         url = endpoint.rstrip("/")
         self.url = url if url.endswith("/chat/completions") else url + "/chat/completions"
+        self._opener = endpoint_opener(self.url, proxy, allow_insecure_http)
         self.model = model
         self.api_key_env = api_key_env or None
         self.timeout_s = float(timeout_s)
@@ -148,9 +199,11 @@ class VLMBackend:
         for attempt in range(self.retries + 1):
             req = urllib.request.Request(self.url, data=data, headers=headers, method="POST")
             try:
-                with urllib.request.urlopen(req, timeout=self.timeout_s) as resp:
+                with self._opener.open(req, timeout=self.timeout_s) as resp:
                     payload = resp.read(1 << 20)
                 return self._content(payload)
+            except VLMError:
+                raise                            # a refused redirect: retrying cannot help
             except urllib.error.HTTPError as exc:
                 last = f"HTTP {exc.code} from {self.url}"
                 if 400 <= exc.code < 500 and exc.code not in (408, 429):

@@ -86,7 +86,9 @@ def test_player_rejects_unreadable_bag(install_layout, domain_id, tmp_path):
     bad.mkdir()
     (bad / "metadata.yaml").write_text("rosbag2_bagfile_information: {storage_identifier: mcap, "
                                        "relative_file_paths: [bad_0.mcap]}\n")
-    (bad / "bad_0.mcap").write_bytes(b"garbage" * 100)
+    secret = b"SECRET_TOKEN=hunter2\n"
+    (bad / "bad_0.mcap").write_bytes(secret * 100)
+    (tmp_path / "credentials").write_bytes(secret)
     env = ros_env(domain_id, install_layout.env())
     with processes() as procs:
         p = Proc([str(install_layout.exe("bag_player")), "--ros-args", "-p", f"bag_path:={bad}"], env,
@@ -94,6 +96,14 @@ def test_player_rejects_unreadable_bag(install_layout, domain_id, tmp_path):
         procs.append(p)
         assert p.wait(30) == 3
         assert "cannot play bag" in p.output() and "not a readable MCAP" in p.output()
+        # a bag_path naming any readable file: the error names it, and shows none of its bytes
+        p1 = Proc([str(install_layout.exe("bag_player")), "--ros-args", "-p",
+                   f"bag_path:={tmp_path / 'credentials'}"], env, tmp_path / "p1.log")
+        procs.append(p1)
+        assert p1.wait(30) == 3
+        for out in (p.output(), p1.output()):
+            assert "hunter2" not in out and "SECRET" not in out, out
+            assert ", ".join(str(b) for b in secret[:4]) not in out, out      # nor as byte values
         p2 = Proc([str(install_layout.exe("bag_player")), "--ros-args", "-p", "rate:=-1.0",
                    "-p", f"bag_path:={bad}"], env, tmp_path / "p2.log")
         procs.append(p2)

@@ -138,6 +138,24 @@ def test_corrupt_mcap(tmp_path):
         list(BagReader(tmp_path / "b").messages())
 
 
+def test_errors_quote_no_file_content(tmp_path):
+    """A bag path may name any file: what the error says reaches logs and /rosout."""
+    secret = "SECRET_TOKEN=hunter2"
+    (tmp_path / "plain").write_text(secret * 20)
+    write_small_scene_bag(tmp_path / "b")
+    next((tmp_path / "b").glob("*.mcap")).write_text(secret * 20)
+    (tmp_path / "y").mkdir()
+    (tmp_path / "y" / "metadata.yaml").write_text(f"rosbag2_bagfile_information: [{secret}\n  : {{")
+    (tmp_path / "s").mkdir()
+    (tmp_path / "s" / "metadata.yaml").write_text(f"rosbag2_bagfile_information: {{storage_identifier: {secret}}}")
+    for path in ("plain", "b", "y", "s"):
+        with pytest.raises(BagError) as e:
+            list(BagReader(tmp_path / path).messages())
+        msg = str(e.value)
+        assert str(tmp_path / path) in msg
+        assert "hunter2" not in msg and "SECRET" not in msg and "83, 69, 67" not in msg, msg
+
+
 def test_truncated_mcap_reads_up_to_last_chunk(tmp_path):
     path = tmp_path / "t"
     with BagWriter(path, chunk_size=1) as w:  # one chunk per message

@@ -197,3 +197,109 @@ def test_factory_and_config_validation(server, fallback):
         VLMBackend(server.url, timeout_s=0, fallback=fallback)
     with pytest.raises(ValueError):
         VLMBackend(server.url, retries=-1, fallback=fallback)
+
+
+# ------------------------------------------------------------------ where the key may go
+class Recording:
+    """A loopback HTTP server that records what reaches it (method, target, headers) and
+    answers ``reply(handler)`` (default: 502)."""
+
+    def __init__(self, reply=None):
+        self.seen: list[tuple[str, str, dict]] = []
+        outer = self
+
+        class Handler(BaseHTTPRequestHandler):
+            def log_message(self, *a):
+                pass
+
+            def _any(self):
+                n = int(self.headers.get("Content-Length", 0) or 0)
+                if n:
+                    self.rfile.read(n)
+                outer.seen.append((self.command, self.path, dict(self.headers)))
+                (reply or (lambda h: h._plain(502)))(self)
+
+            def _plain(self, code, extra=()):
+                self.send_response(code)
+                for k, v in extra:
+                    self.send_header(k, v)
+                self.send_header("Content-Length", "0")
+                self.end_headers()
+            do_GET = do_POST = do_CONNECT = _any
+
+        self.httpd = ThreadingHTTPServer(("127.0.0.1", 0), Handler)
+        self.httpd.daemon_threads = True
+        self.url = f"http://127.0.0.1:{self.httpd.server_address[1]}"
+        threading.Thread(target=self.httpd.serve_forever, daemon=True).start()
+
+    def close(self):
+        self.httpd.shutdown()
+
+
+@pytest.fixture
+def recording():
+    made = []
+
+    def make(reply=None):
+        made.append(Recording(reply))
+        return made[-1]
+    yield make
+    for r in made:
+        r.close()
+
+
+def test_environment_proxies_are_ignored(server, fallback, recording, monkeypatch):
+    proxy = recording()
+    for var in ("http_proxy", "HTTP_PROXY", "https_proxy", "HTTPS_PROXY", "all_proxy", "ALL_PROXY"):
+        monkeypatch.setenv(var, proxy.url)
+    monkeypatch.delenv("no_proxy", raising=False)
+    monkeypatch.delenv("NO_PROXY", raising=False)
+    monkeypatch.setenv("VLM_TEST_KEY", "sk-secret")
+    server.mode, server.reply = "good", dict(GOOD)
+    server.headers.clear()
+    r = VLMBackend(server.url, api_key_env="VLM_TEST_KEY", timeout_s=2.0, retries=0, fallback=fallback).parse(
+        "lift the pot by its handles")
+    assert r.backend == "vlm", r.message                       # answered by the endpoint itself
+    assert server.headers[-1]["Authorization"] == "Bearer sk-secret"
+    assert proxy.seen == []                                    # the proxy saw nothing, key or not
+
+
+def test_a_redirect_is_not_followed_and_the_key_stays(fallback, recording, monkeypatch):
+    elsewhere = recording()
+    endpoint = recording(lambda h: h._plain(302, [("Location", elsewhere.url + "/steal")]))
+    monkeypatch.setenv("VLM_TEST_KEY", "sk-secret")
+    r = VLMBackend(endpoint.url + "/v1", api_key_env="VLM_TEST_KEY", timeout_s=2.0, retries=2,
+                   fallback=fallback).parse("lift the pot by its handles")
+    assert r.backend == FALLBACK and "redirect refused" in r.message, r.message
+    assert len(endpoint.seen) == 1                             # not retried either
+    assert elsewhere.seen == []
+
+
+def test_a_configured_proxy_carries_only_a_tunnel_for_https(fallback, recording, monkeypatch):
+    proxy = recording()                                        # refuses the CONNECT (502)
+    monkeypatch.setenv("VLM_TEST_KEY", "sk-secret")
+    r = VLMBackend("https://vlm.example.invalid/v1", api_key_env="VLM_TEST_KEY", timeout_s=2.0, retries=0,
+                   proxy=proxy.url, fallback=fallback).parse("lift the pot by its handles")
+    assert r.backend == FALLBACK
+    assert [(m, p) for m, p, _ in proxy.seen] == [("CONNECT", "vlm.example.invalid:443")]
+    assert not any("sk-secret" in str(h) for *_, h in proxy.seen)
+
+
+@pytest.mark.parametrize("endpoint, proxy, allowed", [
+    ("http://127.0.0.1:8000/v1", "", True), ("http://localhost:8000/v1", "", True),
+    ("http://127.3.2.1/v1", "", True), ("http://[::1]:8000/v1", "", True),
+    ("https://api.example.com/v1", "", True), ("https://api.example.com/v1", "http://127.0.0.1:3128", True),
+    ("http://192.0.2.10:8000/v1", "", False), ("http://api.example.com/v1", "", False),
+    ("http://127.0.0.1:8000/v1", "http://127.0.0.1:3128", False), ("https://api.example.com/v1", "socks5://x", False),
+])
+def test_endpoint_rules(fallback, endpoint, proxy, allowed):
+    if allowed:
+        VLMBackend(endpoint, proxy=proxy, fallback=fallback)
+    else:
+        with pytest.raises(ValueError):
+            VLMBackend(endpoint, proxy=proxy, fallback=fallback)
+
+
+def test_plain_http_elsewhere_only_when_allowed(fallback):
+    b = VLMBackend("http://192.0.2.10:8000/v1", allow_insecure_http=True, fallback=fallback)
+    assert b.url == "http://192.0.2.10:8000/v1/chat/completions"
