@@ -88,7 +88,9 @@ grasp_planner:
     num_returned: 32
     max_ik_attempts: 16
     pregrasp_offset_m: 0.10
-    service_wait_s: 2.0
+    service_wait_s: 0.5          # how long a call waits for an absent peer service to appear
+    max_frame_age_s: 1.0         # set: plan only on a camera frame at most this old (0 = any)
+    max_queued: 10               # plan requests waiting behind the running one; the next is BUSY
     seed: 0
     generate_retries: 2
     screen_single: true

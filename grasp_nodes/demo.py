@@ -115,7 +115,12 @@ class GraphSession:
 
     def plan(self, text: str | None = None, timeout_s: float | None = None):
         from grasp_msgs.srv import PlanGrasp
+
+        from .textcheck import text_error
         timeout_s = float(timeout_s or self.timeout_s)
+        # a NUL would be cut off on the way (rosidl C strings): refuse what the planner cannot see
+        if text is not None and "\x00" in text:
+            raise ValueError(text_error(text, "instruction", len(text), whitespace=True))
         fut = self.plan_cli.call_async(PlanGrasp.Request(instruction=text or self.got["instruction"].data,
                                                          timeout_s=timeout_s))
         self._wait(fut.done, "plan_grasp", timeout_s + 10)

@@ -23,6 +23,7 @@ class Status(enum.IntEnum):
     UNAVAILABLE = 9
     INTERNAL = 10
     CANCELED = 11
+    BUSY = 12
 
     @property
     def retryable(self) -> bool:
@@ -30,7 +31,8 @@ class Status(enum.IntEnum):
         return self in _RETRYABLE
 
 
-_RETRYABLE = frozenset({Status.NO_DATA, Status.NO_GRASP, Status.TIMEOUT, Status.UNAVAILABLE, Status.CANCELED})
+_RETRYABLE = frozenset({Status.NO_DATA, Status.NO_GRASP, Status.TIMEOUT, Status.UNAVAILABLE, Status.CANCELED,
+                        Status.BUSY})
 
 
 class Arm(enum.IntEnum):

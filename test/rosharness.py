@@ -34,6 +34,17 @@ def wait_for(cond, timeout: float = 10.0, period: float = 0.02, what: str = "con
         time.sleep(period)
 
 
+def doc_client() -> dict:
+    """The ```python block of docs/ros_interfaces.md (the task executive), executed: its
+    namespace. The node and graph tests run the documented client, so the docs stay true."""
+    import re
+    doc = ROOT / "docs" / "ros_interfaces.md"
+    code = re.search(r"```python\n(.*?)```", doc.read_text(), re.S).group(1)
+    ns: dict = {}
+    exec(compile(code, str(doc), "exec"), ns)
+    return ns
+
+
 def ros_env(domain_id: int, extra: dict | None = None) -> dict:
     env = dict(os.environ)
     env.update({"ROS_DOMAIN_ID": str(domain_id), "ROS_AUTOMATIC_DISCOVERY_RANGE": "LOCALHOST",
@@ -138,6 +149,16 @@ class InProcess:
         if not done.wait(timeout):
             raise TimeoutError(f"no answer from {name} within {timeout} s")
         return fut.result()
+
+    def set_param(self, node: str, name: str, value):
+        """One SetParameters call on ``node`` (fully qualified name), as `ros2 param set` makes
+        it; the SetParametersResult (``successful``, ``reason``)."""
+        from rcl_interfaces.srv import SetParameters
+        from rclpy.parameter import Parameter
+        req = SetParameters.Request(parameters=[Parameter(name, value=value).to_parameter_msg()])
+        res = self.call(SetParameters, f"{node}/set_parameters", req)
+        assert len(res.results) == 1
+        return res.results[0]
 
     def close(self):
         import rclpy

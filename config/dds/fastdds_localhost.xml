@@ -1,7 +1,17 @@
 <?xml version="1.0" encoding="UTF-8" ?>
-<!-- Fast DDS profile for the cell: a 16 MiB shared-memory segment (640x480 images fit, ~3 ms,
-     lossless) and UDPv4 restricted to loopback. Set FASTRTPS_DEFAULT_PROFILES_FILE to this file
-     in every process (the bringup, the tests and the demo do). -->
+<!-- Fast DDS profile for the cell. Set FASTRTPS_DEFAULT_PROFILES_FILE to this file in every
+     process (the bringup, the launch file, the tests and the demo do), next to
+     ROS_AUTOMATIC_DISCOVERY_RANGE=LOCALHOST.
+     * A 16 MiB shared-memory segment: 640x480 images fit (~3 ms, lossless).
+     * UDPv4 only on loopback: the whitelist limits the interfaces the transport sends on and binds
+       its receive sockets to; discovery listens on 127.0.0.1 (metatraffic locator) and finds its
+       peers through 127.0.0.1 (initial peers), no multicast group is joined. The user-data
+       locators are left to Fast DDS (naming a UDP one would drop the shared-memory locator:
+       images then go over UDP and half of them were lost). What
+       Fast DDS still opens elsewhere is in docs/reliability.md ("DDS sockets").
+     * A 1 s participant lease, announced every 0.2 s: a killed node's services disappear from
+       its peers within about a second (the default lease is 20 s), so a caller answers
+       UNAVAILABLE instead of waiting for its deadline. -->
 <profiles xmlns="http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles">
   <transport_descriptors>
     <transport_descriptor>
@@ -20,6 +30,31 @@
   </transport_descriptors>
   <participant profile_name="grasp_nodes_participant" is_default_profile="true">
     <rtps>
+      <builtin>
+        <discovery_config>
+          <leaseDuration>
+            <sec>1</sec>
+          </leaseDuration>
+          <leaseAnnouncement>
+            <sec>0</sec>
+            <nanosec>200000000</nanosec>
+          </leaseAnnouncement>
+        </discovery_config>
+        <metatrafficUnicastLocatorList>
+          <locator>
+            <udpv4>
+              <address>127.0.0.1</address>
+            </udpv4>
+          </locator>
+        </metatrafficUnicastLocatorList>
+        <initialPeersList>
+          <locator>
+            <udpv4>
+              <address>127.0.0.1</address>
+            </udpv4>
+          </locator>
+        </initialPeersList>
+      </builtin>
       <userTransports>
         <transport_id>shm_big</transport_id>
         <transport_id>udp_loopback</transport_id>

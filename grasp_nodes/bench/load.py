@@ -8,8 +8,14 @@ after one warm-up plan and again after the load. The planner serves one plan at 
 generators and IK are CPU-bound on this machine), so requests queue in its service queue; the
 latency the client sees includes that wait.
 
-The test tier runs this with 10 x 20 requests (test/graph/test_load.py); ``grasp-nodes bench
-load`` writes the figures to benchmarks/results/load.json.
+``run_burst`` is the overload case: more requests at once than the planner queues (one
+running, ``max_queued`` waiting); every one must be answered (SUCCESS, TIMEOUT or BUSY), and
+none later than its deadline plus the planner's OVERRUN_BOUND_S. It reports how far past its
+``timeout_s`` each answer came, seen by the client (so the transport both ways is included;
+the deadline itself counts from the request's arrival at the node).
+
+The test tier runs both (test/graph/test_load.py); ``grasp-nodes bench load`` writes the
+figures to benchmarks/results/load.json.
 """
 from __future__ import annotations
 
@@ -111,12 +117,77 @@ def run_load(session, clients: int = 10, requests: int = 20, timeout_s: float = 
     }
 
 
+def run_burst(session, requests: int, timeout_s: float, clients: int = 10, instruction: str | None = None) -> dict:
+    """``requests`` plan_grasp calls sent at once, spread over ``clients`` clients (each with a
+    DDS queue deeper than its share). Every request is accounted for: answered (its status and
+    latency) or unanswered (nothing within ``timeout_s`` + 30 s). ``overrun_*_ms``: latency
+    minus ``timeout_s`` over the answered requests (negative = before the deadline)."""
+    from grasp_msgs.srv import PlanGrasp
+
+    from ..nodes.common import SERVICE_QOS
+    text = instruction or session.got["instruction"].data
+    clis = [session.node.create_client(PlanGrasp, "plan_grasp", qos_profile=SERVICE_QOS) for _ in range(clients)]
+    for cli in clis:
+        if not cli.wait_for_service(timeout_sec=30.0):
+            raise RuntimeError("plan_grasp is not available")
+    lock = threading.Lock()
+    answers: list[tuple[int, float]] = []            # (status, latency_s)
+    all_done = threading.Event()
+
+    def answered(fut, t):
+        with lock:
+            if fut.result() is not None:
+                answers.append((int(fut.result().status), time.monotonic() - t))
+            if len(answers) == requests:
+                all_done.set()
+    t0 = time.monotonic()
+    for k in range(requests):
+        t = time.monotonic()
+        fut = clis[k % clients].call_async(PlanGrasp.Request(instruction=text, timeout_s=float(timeout_s)))
+        fut.add_done_callback(lambda f, t=t: answered(f, t))
+    send_s = time.monotonic() - t0
+    all_done.wait(timeout_s + 30.0)
+    with lock:
+        got = list(answers)
+    for cli in clis:
+        session.node.destroy_client(cli)
+    statuses: dict[str, int] = {}
+    for st, _ in got:
+        statuses[Status(st).name] = statuses.get(Status(st).name, 0) + 1
+    over = np.array([lat - timeout_s for _, lat in got]) * 1000.0 if got else np.zeros(1)
+    busy = [lat for st, lat in got if st == Status.BUSY]
+    return {
+        "requests": requests, "clients": clients, "timeout_s": timeout_s, "send_s": round(send_s, 3),
+        "answered": len(got), "unanswered": requests - len(got), "statuses": statuses,
+        "past_deadline": int(np.sum(over > 0)),
+        "overrun_median_ms": round(float(np.median(over)), 1),
+        "overrun_p99_ms": round(float(np.percentile(over, 99)), 1),
+        "overrun_max_ms": round(float(over.max()), 1),
+        "busy_latency_max_ms": round(1000.0 * max(busy), 1) if busy else None,
+    }
+
+
+# the overload cases: (requests at once, timeout_s). 40 with 1 s deadlines (most cannot be
+# planned in time), 150 (more than the node queues, and more than the old 100-deep DDS queue)
+OVERLOAD = ((40, 1.0), (150, 10.0))
+STEADY_TIMEOUT_S = 120.0    # the steady load's deadline: it now counts the wait in the queue too
+
+
 def run(quick: bool = False) -> dict:
     from ..demo import GraphSession
+    from ..nodes.grasp_planner import OVERRUN_BOUND_S
     clients, requests = (3, 2) if quick else (10, 20)
+    overload = ((12, 1.0), (30, 5.0)) if quick else OVERLOAD
     with tempfile.TemporaryDirectory() as tmp, GraphSession(bags_dir() / "mug_handle", Path(tmp) / "logs",
                                                             params=LOAD_PARAMS) as s:
-        out = run_load(s, clients, requests)
+        out = run_load(s, clients, requests, timeout_s=STEADY_TIMEOUT_S)
+        out["steady_timeout_s"] = STEADY_TIMEOUT_S
+        out["overload"] = [run_burst(s, n, t) for n, t in overload]
     out["bag"] = "mug_handle"
     out["planner_params"] = LOAD_PARAMS["grasp_planner"]
+    out["overrun_bound_ms"] = OVERRUN_BOUND_S * 1000.0
+    # the two figures the reliability promise is read from, over every overload case
+    out["overrun_p99_ms"] = max(c["overrun_p99_ms"] for c in out["overload"])
+    out["overrun_max_ms"] = max(c["overrun_max_ms"] for c in out["overload"])
+    out["unanswered"] = sum(c["unanswered"] for c in out["overload"]) + out["lost"]
     return out

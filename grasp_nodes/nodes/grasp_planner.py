@@ -3,20 +3,26 @@
 A thin adapter: the policy is :class:`grasp_nodes.planning.pipeline.Planner` (the same object
 the CLI and every benchmark run); this node gives it stages that call the graph's services
 (parse_instruction, ground_parts, left_arm/ and right_arm/generate_grasps in parallel,
-select_grasp_pair, solve_ik). Every failure has its own status; the answer arrives within the
-request's timeout (TIMEOUT, or UNAVAILABLE when a peer's service is not up). The chosen grasps
-are published as a latched MarkerArray (cleared as each plan starts and when it fails).
+select_grasp_pair, solve_ik). Every failure has its own status. The chosen grasps are
+published as a latched MarkerArray (cleared as each plan starts and when it fails).
 
-Two front ends on the one Planner, one plan at a time (they share the graph's services):
+Two front ends on the one Planner and one bounded queue (:class:`PlanQueue`): plans run one at a
+time in arrival order (they share the graph's services), at most ``max_queued`` wait behind the
+running one. Every request is stamped on arrival and its deadline (``timeout_s``) counts from
+then, waiting included; it is answered by that deadline plus OVERRUN_BOUND_S (TIMEOUT if the plan
+is not done: a waiting request leaves the queue, a running plan is stopped), never dropped.
 
+* service ``plan_grasp`` (grasp_msgs/srv/PlanGrasp): the callback is a coroutine, so the
+  executor takes every request at once; one that finds the queue full is answered BUSY at once.
 * action ``plan_grasp`` (grasp_msgs/action/PlanGrasp): feedback names the running stage and its
-  elapsed time; a cancel is honoured between stages and while a stage waits on a peer (the
-  planner stops waiting and answers CANCELED within about FEEDBACK_PERIOD_S). Goals run in
-  arrival order; at most MAX_GOALS are held (one running, the rest waiting) and a goal beyond
-  that is rejected at once. A goal's deadline counts from its arrival, waiting included.
-* service ``plan_grasp`` (grasp_msgs/srv/PlanGrasp) for simple clients: the same result; its
-  deadline counts from when the node takes the request up (a service call carries no arrival
-  time).
+  elapsed time; a cancel is honoured while queued, between stages and while a stage waits on a
+  peer (the planner stops waiting and answers CANCELED within about FEEDBACK_PERIOD_S). At most
+  MAX_GOALS goals are held and a goal that finds them (or the queue) full is rejected at once.
+
+A peer never seen up gets ``service_wait_s`` to appear (it may be starting), then UNAVAILABLE;
+one seen before and gone now (DDS drops a dead participant after its 1 s lease, config/dds/)
+answers UNAVAILABLE at once, and so does a call whose peer goes away while it waits, not at
+the deadline.
 """
 from __future__ import annotations
 
@@ -29,8 +35,9 @@ from grasp_msgs.msg import Grasp, ParsedInstruction, RegionSpec, StageTiming
 from grasp_msgs.action import PlanGrasp as PlanGraspAction
 from grasp_msgs.srv import GenerateGrasps, GroundParts, ParseInstruction, PlanGrasp, SelectGraspPair, SolveIK
 from rclpy.action import ActionServer, CancelResponse, GoalResponse
-from rclpy.callback_groups import MutuallyExclusiveCallbackGroup, ReentrantCallbackGroup
+from rclpy.callback_groups import ReentrantCallbackGroup
 from rclpy.node import Node
+from rclpy.task import Future
 from sensor_msgs.msg import JointState
 from visualization_msgs.msg import Marker, MarkerArray
 
@@ -38,12 +45,22 @@ from .. import conversions as cv
 from ..gripper import load_gripper
 from ..kinematics import load_cell_model
 from ..kinematics.ik import TargetSolution
-from ..planning.pipeline import ArmCandidates, Deadline, Grounded, PairChoice, Planner, PlannerConfig
+from ..planning.admission import QUEUED, Job, PlanQueue
+from ..planning.pipeline import ArmCandidates, Deadline, Grounded, PairChoice, PlanResult, Planner, PlannerConfig
 from ..status import ARM_ID, ARM_NAME, GraspNodesError, Status
-from .common import LATCHED_QOS, SERVICE_QOS, ConfigError, NodeParameters, guarded, run
+from ..textcheck import text_error
+from .common import ADMISSION_QOS, LATCHED_QOS, ConfigError, NodeParameters, answer_error, run
 
 MAX_GOALS = 3               # action goals held at once (1 running + 2 waiting); the next is rejected
 FEEDBACK_PERIOD_S = 0.1     # feedback period, and how often a waiting call looks at the cancel flag
+                            # and at its peer's presence
+MAX_INSTRUCTION = 4096      # characters
+MAX_TIMEOUT_S = 3600.0
+# The promise (docs/reliability.md): an answer leaves the node at most this long after the
+# request's deadline. The queue answers for a plan still running REAPER_GRACE_S after it; the
+# rest is the executor's and the machine's latency (the graph tests measure the whole of it).
+OVERRUN_BOUND_S = 0.5
+REAPER_GRACE_S = 0.1
 # The executor's threads: each held goal blocks one, the service one, and replies to the
 # planner's own service calls need the rest.
 EXECUTOR_THREADS = MAX_GOALS + 5
@@ -68,6 +85,7 @@ class NodeConfig:
     service_wait_s: float
     gripper: str
     base_frame: str
+    max_queued: int
 
     def validate(self) -> "NodeConfig":
         try:
@@ -76,7 +94,21 @@ class NodeConfig:
             raise ConfigError(str(e)) from None
         if not self.service_wait_s > 0:
             raise ConfigError("service_wait_s must be > 0")
+        if not 0 <= self.max_queued <= 1000:
+            raise ConfigError(f"max_queued must be in 0..1000, got {self.max_queued}")
         return self
+
+
+def request_error(instruction, timeout_s) -> str | None:
+    """Why a plan request (service or goal) is invalid, or None: the instruction's text rule
+    (grasp_nodes.textcheck) and a finite deadline in [0.001, 3600] s."""
+    why = text_error(instruction, "instruction", MAX_INSTRUCTION, whitespace=True)
+    if why is not None:
+        return why
+    # (NaN fails both comparisons; a Python int assigned to the float64 field arrives as a denormal)
+    if not 1e-3 <= timeout_s <= MAX_TIMEOUT_S:
+        return f"timeout_s must be in [0.001, {MAX_TIMEOUT_S:g}] s, got {timeout_s}"
+    return None
 
 
 class ServiceStages:
@@ -92,20 +124,27 @@ class ServiceStages:
                         for a in ARM_ID}
         self.pair_cli = node.create_client(SelectGraspPair, "select_grasp_pair", callback_group=g)
         self.ik_cli = node.create_client(SolveIK, "solve_ik", callback_group=g)
+        self.seen: set[str] = set()          # services seen up once (absent now = gone)
 
     def _call(self, cli, request, deadline: Deadline, stage: str, ok=(Status.SUCCESS,)):
         """call_async + wait within the deadline; UNAVAILABLE / TIMEOUT / the peer's status
         (unless in ``ok``) -> GraspNodesError."""
-        wait = min(self.node.cfg.service_wait_s, max(deadline.left(), 0.0))
-        if not cli.wait_for_service(timeout_sec=wait):
-            if deadline.left() <= 0:
-                raise GraspNodesError(Status.TIMEOUT, f"{stage}: deadline passed")
-            raise GraspNodesError(Status.UNAVAILABLE, f"{stage}: service {cli.srv_name} is not available")
+        if not cli.service_is_ready():
+            if cli.srv_name in self.seen:
+                # it was up and went away (DDS dropped its node): no point waiting for it
+                raise GraspNodesError(Status.UNAVAILABLE, f"{stage}: service {cli.srv_name} is gone")
+            # not seen yet: a peer still starting gets service_wait_s to appear
+            wait = min(self.node.cfg.service_wait_s, max(deadline.left(), 0.0))
+            if not cli.wait_for_service(timeout_sec=wait):
+                if deadline.left() <= 0:
+                    raise GraspNodesError(Status.TIMEOUT, f"{stage}: deadline passed")
+                raise GraspNodesError(Status.UNAVAILABLE, f"{stage}: service {cli.srv_name} is not available")
+        self.seen.add(cli.srv_name)
         fut = cli.call_async(request)
         done = threading.Event()
         fut.add_done_callback(lambda _: done.set())
-        # wait in short slices so that a cancel stops the wait (the peer finishes its work; its
-        # late answer is dropped)
+        # wait in short slices so that a cancel, or the peer going away, stops the wait (the
+        # peer finishes its work; its late answer is dropped)
         while not done.wait(min(FEEDBACK_PERIOD_S, max(deadline.left(), 0.0))):
             if deadline.cancelled():
                 cli.remove_pending_request(fut)
@@ -113,6 +152,9 @@ class ServiceStages:
             if deadline.left() <= 0:
                 cli.remove_pending_request(fut)
                 raise GraspNodesError(Status.TIMEOUT, f"{stage}: no answer from {cli.srv_name} within the deadline")
+            if not cli.service_is_ready():
+                cli.remove_pending_request(fut)
+                raise GraspNodesError(Status.UNAVAILABLE, f"{stage}: {cli.srv_name} went away during the call")
         res = fut.result()
         if res is None:
             raise GraspNodesError(Status.UNAVAILABLE, f"{stage}: {cli.srv_name} failed")
@@ -129,7 +171,8 @@ class ServiceStages:
         req = GroundParts.Request(object=parsed.object, colour=att.get("colour") or "",
                                   position=att.get("position") or "",
                                   regions=[RegionSpec(part=r.part or "", split=r.split or "", part_instance=-1)
-                                           for r in regions])
+                                           for r in regions],
+                                  max_frame_age_s=float(deadline.max_frame_age_s))
         res = self._call(self.ground_cli, req, deadline, "ground")
         return Grounded(cv.cloud_to_numpy(res.object_cloud), tuple(cv.cloud_to_numpy(c) for c in res.region_clouds),
                         res.category, cv.stamp_to_ns(res.header.stamp))
@@ -199,12 +242,16 @@ class GraspPlanner(Node):
                                      "force-closed on the object cloud first"),
                 collision_margin_m=policy("collision_margin_m", "gripper-gripper clearance asked of the pair "
                                           "selection, m", float_range=(0.0, 0.49)),
+                max_frame_age_s=policy("max_frame_age_s", "plan only on a camera frame that arrived at most this "
+                                       "long ago, s (0 = any age)", float_range=(0.0, 3600.0)),
                 table_z=params.table().height_m,
             ),
-            service_wait_s=params.dynamic("service_wait_s", "how long to wait for a peer service to appear",
-                                          field="service_wait_s", float_range=(0.01, 60.0)),
+            service_wait_s=params.dynamic("service_wait_s", "how long a call waits for an absent peer service "
+                                          "to appear, s", field="service_wait_s", float_range=(0.01, 60.0)),
             gripper=params.read_only("gripper", "gripper model"),
             base_frame=params.read_only("base_frame", "frame of the plan"),
+            max_queued=params.read_only("max_queued", "plan requests that may wait behind the running one; "
+                                        "the next is answered BUSY (a goal: rejected)", int_range=(0, 1000)),
         ).validate()
         try:
             gripper = load_gripper(self.cfg.gripper)
@@ -216,9 +263,12 @@ class GraspPlanner(Node):
         self.stages = ServiceStages(self)
         self.planner = Planner(self.cfg.planner, self.stages, gripper)
         self.markers = self.create_publisher(MarkerArray, "grasp_markers", LATCHED_QOS)
-        self.create_service(PlanGrasp, "plan_grasp", guarded(self, PlanGrasp.Response, self._plan),
-                            callback_group=MutuallyExclusiveCallbackGroup(), qos_profile=SERVICE_QOS)
-        self._plan_lock = threading.Lock()       # one plan at a time, service and action alike
+        self.queue = PlanQueue(self.cfg.max_queued, self._expired, grace_s=REAPER_GRACE_S)
+        # wakes the executor when a plan ends on the queue's threads: a waiting service
+        # coroutine is resumed when the executor next wakes
+        self._wake = self.create_guard_condition(lambda: None)
+        self.create_service(PlanGrasp, "plan_grasp", self._plan_service, callback_group=ReentrantCallbackGroup(),
+                            qos_profile=ADMISSION_QOS)
         self._goals_lock = threading.Lock()
         self._goals = 0                          # goals accepted and not yet finished
         self._arrival: dict[bytes, float] = {}   # goal id -> arrival, time.monotonic()
@@ -227,29 +277,68 @@ class GraspPlanner(Node):
                                    cancel_callback=lambda _: CancelResponse.ACCEPT,
                                    callback_group=ReentrantCallbackGroup())
         self.get_logger().info(f"grasp_planner ready: {self.cfg.planner.num_samples} samples/arm, "
-                               f"{self.cfg.planner.max_ik_attempts} IK attempts")
+                               f"{self.cfg.planner.max_ik_attempts} IK attempts, frames at most "
+                               f"{self.cfg.planner.max_frame_age_s} s old, {self.cfg.max_queued} requests queued")
 
     def _rebuild(self) -> None:
         """A policy parameter was set: the next plan uses a Planner with the new config (a plan
         in progress keeps the one it started with)."""
         self.planner = Planner(self.cfg.planner, self.stages, self.gripper)
 
-    def _plan(self, request, response) -> None:
-        # (a Python int assigned to the float64 field arrives as a denormal: rejected here too)
-        if not 1e-3 <= request.timeout_s <= 3600.0:
-            raise GraspNodesError(Status.INVALID_REQUEST,
-                                  f"timeout_s must be in [0.001, 3600] s, got {request.timeout_s}")
-        t0 = time.monotonic()
-        with self._plan_lock:
+    def close(self) -> None:
+        """At shutdown: stop the queue's threads; requests still waiting are answered UNAVAILABLE."""
+        self.queue.close(lambda job: PlanResult(Status.UNAVAILABLE, "the planner is shutting down"))
+
+    # -------------------------------------------------------------- the queue
+    def _work(self, instruction: str, on_stage=None):
+        """The job's work: one plan, on the queue's worker thread; never raises."""
+        def work(job: Job) -> PlanResult:
             self._publish_markers([])
-            res = self.planner.plan(request.instruction, float(request.timeout_s), start=t0)
-        self._fill(res, response)
+            try:
+                return self.planner.plan(instruction, job.deadline - job.arrival, start=job.arrival,
+                                         cancelled=job.cancelled, on_stage=on_stage)
+            except Exception as e:  # noqa: BLE001 - a bug of ours: the request still gets its answer
+                self.get_logger().error(f"plan failed: {type(e).__name__}: {e}")
+                return PlanResult(Status.INTERNAL, f"internal error: {type(e).__name__}: {e}")
+        return work
+
+    @staticmethod
+    def _expired(job: Job, where: str) -> PlanResult:
+        if where == QUEUED:
+            return PlanResult(Status.TIMEOUT, f"deadline passed while queued ({job.ahead} request(s) ahead)")
+        return PlanResult(Status.TIMEOUT, "deadline passed while planning; the plan was stopped")
+
+    def _busy(self) -> str:
+        return (f"busy: {self.queue.waiting} plan request(s) waiting (max_queued {self.cfg.max_queued}); "
+                f"retry after a back-off")
+
+    # -------------------------------------------------------------- the service
+    async def _plan_service(self, request, response):
+        """Stamp, check, queue (BUSY when full), await the answer: the executor keeps taking
+        requests meanwhile (a coroutine holds no thread while it waits)."""
+        t0 = time.monotonic()
+        try:
+            why = request_error(request.instruction, request.timeout_s)
+            if why is not None:
+                raise GraspNodesError(Status.INVALID_REQUEST, why)
+            done = Future()
+
+            def on_done(res):
+                done.set_result(res)
+                self._wake.trigger()
+            if not self.queue.submit(Job(t0, request.timeout_s, self._work(request.instruction), on_done)):
+                raise GraspNodesError(Status.BUSY, self._busy())
+            self._fill(await done, response)
+        except Exception as e:  # noqa: BLE001 - the callback boundary must answer
+            answer_error(self, response, e)
+        return response
 
     # -------------------------------------------------------------- the action
     def _on_goal(self, goal) -> GoalResponse:
         with self._goals_lock:
-            if self._goals >= MAX_GOALS:
-                self.get_logger().warning(f"plan_grasp goal rejected: {self._goals} goals held (max {MAX_GOALS})")
+            if self._goals >= MAX_GOALS or not self.queue.has_room():
+                self.get_logger().warning(f"plan_grasp goal rejected: {self._goals} goals held (max {MAX_GOALS}), "
+                                          f"{self.queue.waiting} requests waiting (max {self.cfg.max_queued})")
                 return GoalResponse.REJECT
             self._goals += 1
         return GoalResponse.ACCEPT
@@ -264,8 +353,7 @@ class GraspPlanner(Node):
         try:
             self._run_goal(goal_handle, t0, result)
         except Exception as e:  # noqa: BLE001 - the goal must end with a result, never hang
-            self.get_logger().error(f"plan_grasp goal failed: {type(e).__name__}: {e}")
-            result.status, result.message = int(Status.INTERNAL), f"internal error: {type(e).__name__}: {e}"
+            answer_error(self, result, e)
         finally:
             with self._goals_lock:
                 self._goals -= 1
@@ -279,10 +367,9 @@ class GraspPlanner(Node):
 
     def _run_goal(self, goal_handle, t0: float, result) -> None:
         goal = goal_handle.request
-        if not 1e-3 <= goal.timeout_s <= 3600.0:
-            result.status = int(Status.INVALID_REQUEST)
-            result.message = f"timeout_s must be in [0.001, 3600] s, got {goal.timeout_s}"
-            return
+        why = request_error(goal.instruction, goal.timeout_s)
+        if why is not None:
+            raise GraspNodesError(Status.INVALID_REQUEST, why)
         stage = {"name": "queued", "t": t0}
 
         def feedback():
@@ -293,29 +380,22 @@ class GraspPlanner(Node):
         def on_stage(name):
             stage["name"], stage["t"] = name, time.monotonic()
             feedback()
-        # wait for the plan before us (feedback "queued"; a cancel or the deadline ends the wait)
-        while not self._plan_lock.acquire(timeout=FEEDBACK_PERIOD_S):
+        out: dict = {}
+        finished = threading.Event()
+
+        def on_done(res):
+            out["res"] = res
+            finished.set()
+        job = Job(t0, goal.timeout_s, self._work(goal.instruction, on_stage), on_done,
+                  cancel_requested=lambda: goal_handle.is_cancel_requested)
+        if not self.queue.submit(job):
+            raise GraspNodesError(Status.BUSY, self._busy())
+        # feedback ("queued" while waiting) until the queue answers; a cancel of a waiting goal
+        # takes it out of the queue, a running one is stopped by the planner (job.cancelled())
+        while not finished.wait(FEEDBACK_PERIOD_S):
             feedback()
-            if goal_handle.is_cancel_requested or time.monotonic() - t0 >= goal.timeout_s:
-                canceled = goal_handle.is_cancel_requested
-                result.status = int(Status.CANCELED if canceled else Status.TIMEOUT)
-                result.message = "canceled while queued" if canceled else "deadline passed while queued"
-                return
-        try:
-            self._publish_markers([])
-            out = {}
-            worker = threading.Thread(target=lambda: out.setdefault("res", self.planner.plan(
-                goal.instruction, float(goal.timeout_s), start=t0,
-                cancelled=lambda: goal_handle.is_cancel_requested, on_stage=on_stage)), daemon=True)
-            worker.start()
-            while worker.is_alive():
-                worker.join(FEEDBACK_PERIOD_S)
-                if worker.is_alive():
-                    feedback()
-        finally:
-            self._plan_lock.release()
-        if "res" not in out:
-            raise RuntimeError("the planner thread ended without a result")
+            if goal_handle.is_cancel_requested and self.queue.withdraw(job):
+                job.finish(PlanResult(Status.CANCELED, "canceled while queued"))
         self._fill(out["res"], result)
 
     # -------------------------------------------------------------- the result

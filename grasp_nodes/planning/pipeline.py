@@ -24,8 +24,11 @@ Every planning decision is written here and only here:
   turn; after a dual IK failure the grasp of each arm whose target failed (from the per-target
   verdicts, never from message text) is dropped from the queue and from the selectable
   candidates, and the selection runs again only when the queue is empty;
-* one deadline for the whole plan: every stage is given what is left, and the plan is TIMEOUT
-  once it has passed.
+* one deadline for the whole plan, counted from the request's arrival: every stage is given
+  what is left, and the plan is TIMEOUT once it has passed;
+* freshness: grounding is asked for a frame no older than ``max_frame_age_s`` (carried by the
+  deadline to the stage); a stale or missing camera ends the plan NO_DATA, never a plan on old
+  data.
 
 Stages (:class:`Stages`) do the work: the node's call services, :mod:`grasp_nodes.planning.local`'s
 call the same core functions in-process. Poses are T_base_grasp (4,4), metres.
@@ -67,6 +70,8 @@ class PlannerConfig:
     weight_check: bool = True         # the grasp(s) must carry the category's weight prior: dual
                                       # pairs that cannot are rejected, single-arm ones tried last
     table_z: float = -0.18            # table top, base z (the single-arm screen's floor)
+    max_frame_age_s: float = 1.0      # ground only on a frame that arrived at most this long ago
+                                      # (0 = any age); a stale or missing camera is NO_DATA
 
     def validate(self) -> "PlannerConfig":
         if self.num_samples < 1 or self.num_returned < 1 or self.max_ik_attempts < 1:
@@ -77,6 +82,8 @@ class PlannerConfig:
             raise ValueError("seed must be in [0, 2^31) and generate_retries in 0..10")
         if not 0 <= self.collision_margin_m < 0.5 or not np.isfinite(self.table_z):
             raise ValueError("collision_margin_m must be in [0, 0.5) m and table_z finite")
+        if not 0 <= self.max_frame_age_s <= 3600:
+            raise ValueError(f"max_frame_age_s must be in [0, 3600] s, got {self.max_frame_age_s}")
         return self
 
     @classmethod
@@ -96,13 +103,17 @@ class PlannerConfig:
 # ------------------------------------------------------------------------------ stage types
 class Deadline:
     """The plan's one deadline on the steady clock, counted from ``start`` (a time.monotonic()
-    value: a goal's arrival; default now), and the plan's cancel flag: ``cancelled()`` is
-    polled between stages and by stages that wait (a stage may stop waiting and raise CANCELED)."""
+    value: the request's arrival; default now), and the plan's cancel flag: ``cancelled()`` is
+    polled between stages and by stages that wait (a stage may stop waiting and raise CANCELED).
+    ``max_frame_age_s``: the oldest sensor frame the plan accepts (0 = any), asked of the
+    grounding stage (PlannerConfig.max_frame_age_s)."""
 
-    def __init__(self, timeout_s: float, start: float | None = None, cancelled=None, on_stage=None):
+    def __init__(self, timeout_s: float, start: float | None = None, cancelled=None, on_stage=None,
+                 max_frame_age_s: float = 0.0):
         self.t_end = (time.monotonic() if start is None else start) + timeout_s
         self._cancelled = cancelled
         self.on_stage = on_stage              # called with a stage's name when it starts
+        self.max_frame_age_s = float(max_frame_age_s)
 
     def left(self) -> float:
         return self.t_end - time.monotonic()
@@ -242,7 +253,7 @@ class Planner:
         if not (isinstance(timeout_s, (int, float)) and 1e-3 <= timeout_s <= 3600.0):
             return PlanResult(Status.INVALID_REQUEST, f"timeout_s must be in [0.001, 3600] s, got {timeout_s}")
         res = PlanResult(Status.INTERNAL, "")
-        dl = Deadline(float(timeout_s), start, cancelled, on_stage)
+        dl = Deadline(float(timeout_s), start, cancelled, on_stage, self.cfg.max_frame_age_s)
         try:
             self._plan(text, dl, res)
         except _StageError as e:

@@ -30,3 +30,6 @@ uint8 UNAVAILABLE=9
 uint8 INTERNAL=10
 # The client canceled the goal before it finished (PlanGrasp action only). retry: yes
 uint8 CANCELED=11
+# The node's queue of waiting requests is full: the request was answered at once and not started
+# (plan_grasp holds a bounded queue, see docs/reliability.md). Retry after a back-off. retry: yes
+uint8 BUSY=12

@@ -42,10 +42,11 @@ u32 = st.one_of(st.integers(0, 2**32 - 1), st.sampled_from([0, 1, 16, 64, 2**32 
 @pytest.fixture(scope="module")
 def rig():
     wait = rclpy.parameter.Parameter("service_wait_s", value=0.2)
+    any_age = rclpy.parameter.Parameter("max_frame_age_s", value=0.0)    # the rig publishes one frame
     r = Rig(next(ros_domain_ids),
             lambda ctx: GraspGenerator(context=ctx, namespace="left_arm"),
             lambda ctx: InstructionParser(context=ctx),
-            lambda ctx: GraspPlanner(context=ctx, parameter_overrides=[wait]))
+            lambda ctx: GraspPlanner(context=ctx, parameter_overrides=[wait, any_age]))
     _, f = mug_scene()
     r.publish(f.color, f.depth)
     yield r

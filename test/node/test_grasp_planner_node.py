@@ -4,10 +4,8 @@ plan_grasp action driven by the task-executive client of docs/ros_interfaces.md 
 is executed here, so the docs stay true): feedback, cancel, the bounded queue, the deadline."""
 from __future__ import annotations
 
-import re
 import threading
 import time
-from pathlib import Path
 
 import numpy as np
 import pytest
@@ -18,7 +16,7 @@ from grasp_msgs.msg import Arm, ParsedInstruction
 from grasp_msgs.srv import GenerateGrasps, GroundParts, PlanGrasp
 from rclpy.action import ActionClient
 from rclpy.callback_groups import ReentrantCallbackGroup
-from rosharness import InProcess, wait_for
+from rosharness import InProcess, doc_client, wait_for
 from visualization_msgs.msg import Marker, MarkerArray
 
 from geometry_fixtures import box_cloud, top_grasp
@@ -36,10 +34,13 @@ TABLE_Z = load_cell_config().table.height_m
 
 
 class FakeWorld:
-    """What the fake peers see: one box-shaped object at `offset` (base frame)."""
+    """What the fake peers see: one box-shaped object at `offset` (base frame); ``log`` records
+    what the planner asked of each peer, ``gen_status`` scripts the generators' answer."""
     offset = np.array([0.7, 0.0, TABLE_Z])
     present = {"keyboard", "mug"}
     delay_s = 0.0
+    gen_status = Status.SUCCESS
+    log: list = []
 
     def cloud(self):
         return box_cloud() + self.offset
@@ -52,6 +53,7 @@ def fake_grounding(ctx):
     node = rclpy.create_node("fake_grounding", context=ctx)
 
     def fill(req, res):
+        WORLD.log.append(("ground", req.max_frame_age_s))
         if req.object not in WORLD.present:
             res.status, res.message = int(Status.UNKNOWN_OBJECT), f"no {req.object} in view"
             return
@@ -75,7 +77,11 @@ def fake_generator(ns):
         node = rclpy.create_node("fake_generator", namespace=ns, context=ctx)
 
         def fill(req, res):
+            WORLD.log.append(("generate", ns, req.num_samples, req.num_returned, req.seed))
             time.sleep(WORLD.delay_s)
+            if WORLD.gen_status != Status.SUCCESS:
+                res.status, res.message = int(WORLD.gen_status), "scripted"
+                return
             region = cv.cloud_to_numpy(req.region_cloud)
             c = region.mean(0)
             ys = np.clip(c[1] + np.array([0.08, 0.04, 0.0, -0.04, -0.08]), region[:, 1].min() + 0.01,
@@ -91,9 +97,21 @@ def fake_generator(ns):
     return make
 
 
+class RecordingPairSelector(PairSelector):
+    def _select(self, request, response):
+        WORLD.log.append(("select", request.collision_margin_m))
+        super()._select(request, response)
+
+
+class RecordingArmIK(ArmIK):
+    def _solve(self, request, response):
+        WORLD.log.append(("ik", request.pregrasp_offset_m))
+        super()._solve(request, response)
+
+
 FULL = [lambda ctx: InstructionParser(context=ctx), fake_grounding, fake_generator("left_arm"),
-        fake_generator("right_arm"), lambda ctx: PairSelector(context=ctx), lambda ctx: ArmIK(context=ctx),
-        lambda ctx: GraspPlanner(context=ctx)]
+        fake_generator("right_arm"), lambda ctx: RecordingPairSelector(context=ctx),
+        lambda ctx: RecordingArmIK(context=ctx), lambda ctx: GraspPlanner(context=ctx)]
 
 
 @pytest.fixture(scope="module")
@@ -107,6 +125,8 @@ def graph():
 def reset_world():
     WORLD.offset = np.array([0.7, 0.0, TABLE_Z])
     WORLD.delay_s = 0.0
+    WORLD.gen_status = Status.SUCCESS
+    WORLD.log = []
     yield
 
 
@@ -202,6 +222,96 @@ def test_bad_requests(graph):
     assert r.status == Status.INVALID_REQUEST
 
 
+def test_service_burst_is_answered_by_each_deadline_or_busy_at_once(graph):
+    """15 plan_grasp requests at once (each generation takes 1 s): the planner holds one running
+    and max_queued waiting; the rest are BUSY at once. Every request is answered, none later
+    than its deadline (counted from its arrival) plus OVERRUN_BOUND_S."""
+    from grasp_nodes.nodes.common import SERVICE_QOS
+    from grasp_nodes.nodes.grasp_planner import OVERRUN_BOUND_S
+    WORLD.delay_s = 1.0
+    node = graph.nodes[-1]
+    cli = graph.client.create_client(PlanGrasp, "plan_grasp", qos_profile=SERVICE_QOS)
+    assert cli.wait_for_service(timeout_sec=10)
+    n, timeout = 15, 2.5
+    lock, out = threading.Lock(), []
+    sent = []
+    for _ in range(n):
+        t = time.monotonic()
+        fut = cli.call_async(PlanGrasp.Request(instruction="hold the keyboard with both hands", timeout_s=timeout))
+        fut.add_done_callback(lambda f, t=t: (lock.acquire(), out.append((f.result(), time.monotonic() - t)),
+                                              lock.release()))
+        sent.append(fut)
+    wait_for(lambda: len(out) == n, timeout + 20, what="an answer to every request")
+    graph.client.destroy_client(cli)
+    statuses = [Status(r.status).name for r, _ in out]
+    assert set(statuses) <= {"SUCCESS", "TIMEOUT", "BUSY"}, statuses
+    busy = [dt for (r, dt) in out if r.status == Status.BUSY]
+    # one running, max_queued waiting (the first may still count as waiting when the next arrives)
+    assert n - 1 - node.cfg.max_queued <= len(busy) <= n - node.cfg.max_queued, statuses
+    assert all(dt < 1.0 for dt in busy), busy                     # at once, not after a wait
+    assert all("retry" in r.message for r, _ in out if r.status == Status.BUSY)
+    late = [dt - timeout for _, dt in out]
+    assert max(late) <= OVERRUN_BOUND_S, sorted(late)[-3:]
+    assert statuses.count("SUCCESS") >= 1 and statuses.count("TIMEOUT") >= 1, statuses
+    assert any("while queued" in r.message for r, _ in out if r.status == Status.TIMEOUT), [
+        r.message for r, _ in out]
+
+
+def test_every_writable_parameter_changes_the_next_plan(graph):
+    """Each dynamic parameter of grasp_planner, set as `ros2 param set` sets it, shows in what
+    the next plan asks of its peers or does; a read-only one is refused."""
+    def set_(name, value):
+        r = graph.set_param("/grasp_planner", name, value)
+        assert r.successful, (name, r.reason)
+
+    def asked(kind):
+        return [e[1:] for e in WORLD.log if e[0] == kind]
+
+    def stages(r):
+        return [t.stage for t in r.timings]
+    for name, value in (("num_samples", 64), ("num_returned", 7), ("seed", 5), ("max_frame_age_s", 0.3),
+                        ("collision_margin_m", 0.02), ("pregrasp_offset_m", 0.05)):
+        set_(name, value)
+    r, _ = plan(graph, "hold the keyboard with both hands")
+    assert r.status == Status.SUCCESS, r.message
+    assert sorted(asked("generate")) == [("left_arm", 64, 7, 5), ("right_arm", 64, 7, 5)]
+    assert asked("ground") == [(pytest.approx(0.3),)]
+    assert asked("select") == [(pytest.approx(0.02),)] and asked("ik") == [(pytest.approx(0.05),)]
+    # max_ik_attempts: pairs tried on an unreachable object
+    WORLD.offset = np.array([1.9, 0.0, TABLE_Z])
+    set_("max_ik_attempts", 2)
+    r, _ = plan(graph, "hold the keyboard with both hands")
+    assert r.status == Status.NO_IK and stages(r).count("ik") == 2, stages(r)
+    set_("max_ik_attempts", 3)
+    r, _ = plan(graph, "hold the keyboard with both hands")
+    assert stages(r).count("ik") == 3, stages(r)
+    # generate_retries: new seeds while nothing survives (seed + attempt)
+    WORLD.offset, WORLD.gen_status, WORLD.log = np.array([0.7, 0.15, TABLE_Z]), Status.NO_GRASP, []
+    for retries in (0, 2):
+        set_("generate_retries", retries)
+        WORLD.log = []
+        r, _ = plan(graph, "pick up the mug with your left hand")
+        assert r.status == Status.NO_GRASP, r.message
+        assert [e[3] for e in asked("generate")] == [5 + k for k in range(1 + retries)]
+    # screen_single: the single-arm screen runs only when on
+    WORLD.gen_status = Status.SUCCESS
+    for on in (True, False):
+        set_("screen_single", on)
+        r, _ = plan(graph, "pick up the mug with your left hand")
+        assert r.status == Status.SUCCESS and ("screen" in stages(r)) == on, stages(r)
+    # freshness 0: any age is asked for
+    set_("max_frame_age_s", 0.0)
+    WORLD.log = []
+    plan(graph, "pick up the mug with your left hand")
+    assert asked("ground") == [(0.0,)]
+    refused = graph.set_param("/grasp_planner", "max_queued", 3)
+    assert not refused.successful and "read-only" in refused.reason
+    for name, value in (("num_samples", 256), ("num_returned", 32), ("seed", 0), ("max_frame_age_s", 1.0),
+                        ("collision_margin_m", 0.01), ("pregrasp_offset_m", 0.10), ("max_ik_attempts", 16),
+                        ("generate_retries", 2), ("screen_single", True)):
+        set_(name, value)
+
+
 def test_missing_node_is_unavailable():
     g = InProcess(lambda ctx: InstructionParser(context=ctx), fake_grounding,
                   lambda ctx: GraspPlanner(context=ctx, parameter_overrides=[
@@ -210,20 +320,17 @@ def test_missing_node_is_unavailable():
         r = g.call(PlanGrasp, "plan_grasp", PlanGrasp.Request(instruction="hold the keyboard with both hands",
                                                               timeout_s=5.0), timeout=15)
         assert r.status == Status.UNAVAILABLE and "generate" in r.message
+        # service_wait_s is how long a call waits for the absent peer to appear
+        assert g.set_param("/grasp_planner", "service_wait_s", 1.5).successful
+        t = time.monotonic()
+        r = g.call(PlanGrasp, "plan_grasp", PlanGrasp.Request(instruction="hold the keyboard with both hands",
+                                                              timeout_s=5.0), timeout=15)
+        assert r.status == Status.UNAVAILABLE and time.monotonic() - t >= 1.5, r.message
     finally:
         g.close()
 
 
 # ------------------------------------------------------------------ the plan_grasp action
-DOC = Path(__file__).resolve().parents[2] / "docs" / "ros_interfaces.md"
-
-
-def doc_client():
-    """The ```python block of docs/ros_interfaces.md, executed: its namespace."""
-    code = re.search(r"```python\n(.*?)```", DOC.read_text(), re.S).group(1)
-    ns: dict = {}
-    exec(compile(code, str(DOC), "exec"), ns)
-    return ns
 
 
 @pytest.fixture(scope="module")
@@ -302,6 +409,26 @@ def test_bounded_queue_rejects_the_goal_beyond_it(graph, executive):
         ns["wait"](h.cancel_goal_async(), 10)
     rest = [ns["wait"](h.get_result_async(), 10) for h in handles[1:]]
     assert all(x.status == GoalStatus.STATUS_CANCELED and x.result.status == Status.CANCELED for x in rest)
+    cli.destroy()
+
+
+def test_executive_retries_a_rejected_goal_and_refuses_a_nul(graph, executive):
+    """The docs' client sends a rejected goal again after a back-off: with the goals full, its
+    first try is rejected and a later one plans."""
+    WORLD.delay_s = 0.5
+    cli = ActionClient(graph.client, PlanGraspAction, "plan_grasp")
+    assert cli.wait_for_server(timeout_sec=10)
+    ns = doc_client()
+    goal = PlanGraspAction.Goal(instruction="hold the keyboard with both hands", timeout_s=30.0)
+    handles = [ns["wait"](cli.send_goal_async(goal), 10) for _ in range(MAX_GOALS)]
+    assert all(h.accepted for h in handles)
+    assert not ns["wait"](cli.send_goal_async(goal), 10).accepted           # full now
+    ok, r = executive.plan("hold the keyboard with both hands", 30.0, retries=6, backoff_s=0.3)
+    assert ok and r.status == Status.SUCCESS, r
+    for h in handles:
+        assert ns["wait"](h.get_result_async(), 30).result.status == Status.SUCCESS
+    with pytest.raises(ValueError, match="NUL"):
+        executive.plan("pick up the mug\x00 by its rim")
     cli.destroy()
 
 

@@ -205,6 +205,39 @@ def test_config_comes_from_cell_yaml_and_is_validated(tmp_path):
         PlannerConfig(num_samples=0).validate()
     with pytest.raises(ValueError):
         PlannerConfig(pregrasp_offset_m=1.5).validate()
+    for age in (-0.1, float("nan"), 1e9):
+        with pytest.raises(ValueError, match="max_frame_age_s"):
+            PlannerConfig(max_frame_age_s=age).validate()
+
+
+def test_grounding_is_asked_for_a_fresh_frame_and_a_stale_one_ends_the_plan_no_data():
+    """The configured freshness (cell.yaml: 1 s by default, never 'any age') reaches the
+    grounding stage with the plan's deadline; the stage's NO_DATA ends the plan there."""
+    assert PlannerConfig.from_cell().max_frame_age_s == pytest.approx(1.0)
+    asked = []
+    st = Scripted(single("left"), grounded(0.1), gen=lambda a, r, s: cands(2), ik=lambda a, T: True)
+    fresh = st.ground
+
+    def ground(parsed, regions, dl):
+        asked.append(dl.max_frame_age_s)
+        if len(asked) > 1:
+            raise GraspNodesError(Status.NO_DATA, "latest frame is 3.20 s old (no frame since), older than "
+                                                  "max_frame_age_s 0.50")
+        return fresh(parsed, regions, dl)
+    st.ground = ground
+    assert Planner(replace(CFG, max_frame_age_s=0.5), st, G).plan("x").ok
+    res = Planner(replace(CFG, max_frame_age_s=0.5), st, G).plan("x")
+    assert asked == [0.5, 0.5]
+    assert res.status == Status.NO_DATA and res.failed_stage == "ground" and "3.20 s old" in res.message
+    assert not any(c[0] == "generate" for c in st.log[st.log.index(("parse", "x"), 1):])
+
+
+def test_deadline_counts_from_the_given_arrival():
+    """A request that waited before its plan started gets only what is left of its deadline."""
+    st = Scripted(single("left"), grounded(0.1), gen=lambda a, r, s: cands(2), ik=lambda a, T: True)
+    res = Planner(CFG, st, G).plan("x", timeout_s=1.0, start=time.monotonic() - 2.0)
+    assert res.status == Status.TIMEOUT and res.failed_stage == "parse"
+    assert st.log == []
 
 
 
