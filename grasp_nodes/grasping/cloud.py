@@ -137,6 +137,21 @@ def grasp_widths(poses: np.ndarray, cloud: np.ndarray, gripper, clearance: float
     return np.clip(w, gripper.min_width, gripper.max_width)
 
 
+def commanded_openings(poses, widths, cloud, gripper, table_z: float | None = None) -> np.ndarray:
+    """(N,) the opening to command before the approach: the full stroke where the fully open
+    gripper is free of ``cloud`` (and above ``table_z``), so a surface the camera did not see
+    has the most room; elsewhere the tight pre-shape ``widths`` (every observed point between
+    the pads cleared, :func:`grasp_widths`). Opening wider adds no observed point between the
+    pads: the tight width already encloses them all."""
+    P = np.asarray(poses, float).reshape(-1, 4, 4)
+    w = np.broadcast_to(np.asarray(widths, float), (len(P),)).copy()
+    if len(P) == 0:
+        return w
+    wide = cloud_collision_free(P, gripper.max_width, cloud, gripper, table_z)
+    w[wide] = gripper.max_width
+    return w
+
+
 _DENSE_LIMIT = 2_000_000      # poses x points above which grasp_widths crops per grasp
 REGION_MARGIN = 0.004         # m, the closing region's allowance beyond the pads' width
 

@@ -13,6 +13,9 @@ Every planning decision is written here and only here:
   allow it);
 * generation retries with a new seed (``seed + attempt``; 0 stays nondeterministic) only when
   nothing survived the generator's filters (NO_GRASP); any other failure ends the plan;
+* each candidate's commanded opening (``open_wide``): the full stroke where the fully open
+  gripper is free of the object cloud and the table, else the tight pre-shape the generator
+  gives (every observed point between the pads cleared by 5 mm a side);
 * candidates are tried reachable-first (:func:`grasp_nodes.planning.pairs.reachable_order`),
   single-arm ones by the screen's tiers and then by how much of the category's weight they
   carry first (:func:`grasp_nodes.planning.single.screen_order`);
@@ -44,6 +47,7 @@ from typing import Protocol, Sequence
 import numpy as np
 
 from ..cellconfig import cell_parameters
+from ..grasping.cloud import commanded_openings
 from ..gripper import GripperModel
 from ..kinematics.ik import TargetSolution
 from ..parsing.result import ParseResult, Region
@@ -72,6 +76,8 @@ class PlannerConfig:
     table_z: float = -0.18            # table top, base z (the single-arm screen's floor)
     max_frame_age_s: float = 1.0      # ground only on a frame that arrived at most this long ago
                                       # (0 = any age); a stale or missing camera is NO_DATA
+    open_wide: bool = True            # command the full opening where it is collision-free on the
+                                      # cloud and table; else (and when False) the tight pre-shape
 
     def validate(self) -> "PlannerConfig":
         if self.num_samples < 1 or self.num_returned < 1 or self.max_ik_attempts < 1:
@@ -294,6 +300,9 @@ class Planner:
                         continue
                     errors[arm] = e
                     return
+                if len(c) and self.cfg.open_wide:
+                    c = replace(c, widths=commanded_openings(c.poses, c.widths, grounded.object_points,
+                                                             self.gripper, self.cfg.table_z))
                 out[arm] = c.take(reachable_order(c.poses)) if len(c) else c
                 return
         if self.stages.parallel_generation and len(jobs) > 1:

@@ -31,10 +31,10 @@ def _row(mode, cat, stages):
 
 
 def test_summary_rates_stages_and_tables():
-    rows = [_row("single", "mug", ["ok", "ok", "ok", "ok", "ground", "generate"]),
-            _row("single", "mug", ["off_part", "ok", "ok", "ik", "ok", "generate"]),
-            _row("single", "knife", ["ok", "sim:dropped", "ok", "ok", "ok", "ok"]),
-            _row("dual", "basin", ["ok", "ok", "select", "ik"])]
+    rows = [_row("single", "mug", ["ok", "ok", "ok", "ok", "ok", "ground", "generate"]),
+            _row("single", "mug", ["off_part", "ok", "ok", "ok", "ik", "ok", "generate"]),
+            _row("single", "knife", ["ok", "sim:dropped", "ok", "ok", "ok", "ok", "ok"]),
+            _row("dual", "basin", ["ok", "ok", "ok", "select", "ik"])]
     s = summarise(rows)
     assert s["single_trials"] == 3 and s["dual_trials"] == 1
     assert s["single_gsr_ours"] == round(2 / 3, 3) and s["single_lifted_ours"] == 1.0
@@ -50,9 +50,9 @@ def test_summary_rates_stages_and_tables():
 
 
 def test_summary_reports_the_oracle_ceiling_and_each_methods_ratio_to_it():
-    rows = [_row("single", "mug", ["ok", "ok", "ok", "ok", "ok", "generate"]),
-            _row("single", "mug", ["ik", "ok", "ok", "ik", "ok", "generate"]),
-            _row("single", "knife", ["ok", "ok", "ok", "ok", "ok", "ok"])]
+    rows = [_row("single", "mug", ["ok", "ok", "ok", "ok", "ok", "ok", "generate"]),
+            _row("single", "mug", ["ik", "ok", "ok", "ok", "ik", "ok", "generate"]),
+            _row("single", "knife", ["ok", "ok", "ok", "ok", "ok", "ok", "ok"])]
     for r, ok in zip(rows, (True, False, True)):
         r["oracle"] = {"success": ok, "part": "handle", "reason": "ok" if ok else "ik", "wall_s": 1.0}
     s = summarise(rows)

@@ -266,3 +266,30 @@ def test_dual_tries_the_queued_valid_pairs_before_selecting_again():
     assert sum(c[0] == "select" for c in st.log) == 1
     assert [c[1] for c in st.log if c[0] == "ik"] == [(("left", 0.6), ("right", 0.6)), (("left", 0.61), ("right", 0.61)),
                                                      (("left", 0.6), ("right", 0.62))]
+
+
+def _wall_scene():
+    """A wall of points 30 mm beside a grasp at (0.6, 0, 0): the fully open finger (its link's
+    outer face 37 mm off the centre line) meets it, a 10 mm pre-shape (20 mm) does not."""
+    wall = np.array([[0.630, y, z] for y in np.linspace(-0.01, 0.01, 5) for z in np.linspace(0.0, 0.05, 6)])
+    return Grounded(wall.astype(np.float32), (wall[:10].astype(np.float32),))
+
+
+def test_commanded_opening_is_the_full_stroke_where_free_and_the_pre_shape_elsewhere():
+    from grasp_nodes.grasping.cloud import commanded_openings
+    g = _wall_scene()
+    P = np.stack([top_down(0.6, 0.0), top_down(0.6, 0.3)])
+    w = commanded_openings(P, [0.01, 0.01], g.object_points, G)
+    assert w[0] == pytest.approx(0.01) and w[1] == pytest.approx(G.max_width)
+    # the table counts too: a grasp whose open fingertips go below it keeps the pre-shape
+    assert commanded_openings(P[1:], [0.01], g.object_points, G, table_z=0.0)[0] == pytest.approx(0.01)
+
+
+@pytest.mark.parametrize("open_wide", [True, False])
+def test_the_plan_commands_the_opening_policy(open_wide):
+    g = _wall_scene()
+    for y, wide in ((0.0, 0.01), (0.3, G.max_width)):
+        c = ArmCandidates(np.stack([top_down(0.6, y)]), np.full(1, 0.01), np.zeros(1), np.zeros(1), np.zeros(1))
+        st = Scripted(single("left"), g, gen=lambda a, r, s: c, ik=lambda a, T: True)
+        res = Planner(replace(CFG, open_wide=open_wide), st, G).plan("x")
+        assert res.ok and res.grasps[0].width == pytest.approx(wide if open_wide else 0.01)
