@@ -9,9 +9,10 @@
        locators are left to Fast DDS (naming a UDP one would drop the shared-memory locator:
        images then go over UDP and half of them were lost). What
        Fast DDS still opens elsewhere is in docs/reliability.md ("DDS sockets").
-     * A 1 s participant lease, announced every 0.2 s: a killed node's services disappear from
-       its peers within about a second (the default lease is 20 s), so a caller answers
-       UNAVAILABLE instead of waiting for its deadline. -->
+     * A 2 s participant lease, announced every 0.25 s: a killed node's services disappear from
+       its peers within about 2 s (the default lease is 20 s), so a caller answers UNAVAILABLE
+       instead of waiting for its deadline. A 1 s lease was missed by live nodes on the loaded
+       2-core machine (a peer vanished for a moment and the answer in flight was lost). -->
 <profiles xmlns="http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles">
   <transport_descriptors>
     <transport_descriptor>
@@ -33,11 +34,11 @@
       <builtin>
         <discovery_config>
           <leaseDuration>
-            <sec>1</sec>
+            <sec>2</sec>
           </leaseDuration>
           <leaseAnnouncement>
             <sec>0</sec>
-            <nanosec>200000000</nanosec>
+            <nanosec>250000000</nanosec>
           </leaseAnnouncement>
         </discovery_config>
         <metatrafficUnicastLocatorList>

@@ -20,9 +20,8 @@ is not done: a waiting request leaves the queue, a running plan is stopped), nev
   MAX_GOALS goals are held and a goal that finds them (or the queue) full is rejected at once.
 
 A peer never seen up gets ``service_wait_s`` to appear (it may be starting), then UNAVAILABLE;
-one seen before and gone now (DDS drops a dead participant after its 1 s lease, config/dds/)
-answers UNAVAILABLE at once, and so does a call whose peer goes away while it waits, not at
-the deadline.
+one seen before and unseen for GONE_S (DDS drops a dead participant after its 2 s lease,
+config/dds/) answers UNAVAILABLE, at once for the next request, not at the deadline.
 """
 from __future__ import annotations
 
@@ -61,6 +60,11 @@ MAX_TIMEOUT_S = 3600.0
 # rest is the executor's and the machine's latency (the graph tests measure the whole of it).
 OVERRUN_BOUND_S = 0.5
 REAPER_GRACE_S = 0.1
+# A peer seen before and unseen this long is gone (UNAVAILABLE). DDS drops a dead node after its
+# participant lease (config/dds/fastdds_localhost.xml: 2 s); a live node on a starved machine
+# can miss its lease too and is found again within a few announcements: shorter than this, the
+# call waits for it and sends the request again.
+GONE_S = 1.0
 # The executor's threads: each held goal blocks one, the service one, and replies to the
 # planner's own service calls need the rest.
 EXECUTOR_THREADS = MAX_GOALS + 5
@@ -124,37 +128,50 @@ class ServiceStages:
                         for a in ARM_ID}
         self.pair_cli = node.create_client(SelectGraspPair, "select_grasp_pair", callback_group=g)
         self.ik_cli = node.create_client(SolveIK, "solve_ik", callback_group=g)
-        self.seen: set[str] = set()          # services seen up once (absent now = gone)
+        self.seen: set[str] = set()                  # services seen up once
+        self.gone_since: dict[str, float] = {}       # seen, and unseen since (time.monotonic())
 
     def _call(self, cli, request, deadline: Deadline, stage: str, ok=(Status.SUCCESS,)):
         """call_async + wait within the deadline; UNAVAILABLE / TIMEOUT / the peer's status
-        (unless in ``ok``) -> GraspNodesError."""
-        if not cli.service_is_ready():
-            if cli.srv_name in self.seen:
-                # it was up and went away (DDS dropped its node): no point waiting for it
-                raise GraspNodesError(Status.UNAVAILABLE, f"{stage}: service {cli.srv_name} is gone")
-            # not seen yet: a peer still starting gets service_wait_s to appear
-            wait = min(self.node.cfg.service_wait_s, max(deadline.left(), 0.0))
-            if not cli.wait_for_service(timeout_sec=wait):
-                if deadline.left() <= 0:
-                    raise GraspNodesError(Status.TIMEOUT, f"{stage}: deadline passed")
-                raise GraspNodesError(Status.UNAVAILABLE, f"{stage}: service {cli.srv_name} is not available")
-        self.seen.add(cli.srv_name)
-        fut = cli.call_async(request)
-        done = threading.Event()
-        fut.add_done_callback(lambda _: done.set())
-        # wait in short slices so that a cancel, or the peer going away, stops the wait (the
-        # peer finishes its work; its late answer is dropped)
-        while not done.wait(min(FEEDBACK_PERIOD_S, max(deadline.left(), 0.0))):
-            if deadline.cancelled():
-                cli.remove_pending_request(fut)
-                raise GraspNodesError(Status.CANCELED, f"{stage}: canceled while waiting for {cli.srv_name}")
-            if deadline.left() <= 0:
-                cli.remove_pending_request(fut)
-                raise GraspNodesError(Status.TIMEOUT, f"{stage}: no answer from {cli.srv_name} within the deadline")
-            if not cli.service_is_ready():
-                cli.remove_pending_request(fut)
-                raise GraspNodesError(Status.UNAVAILABLE, f"{stage}: {cli.srv_name} went away during the call")
+        (unless in ``ok``) -> GraspNodesError.
+
+        The peer's presence is looked at every FEEDBACK_PERIOD_S. Never seen yet: it gets
+        ``service_wait_s`` to appear (a node still starting). Seen before and unseen for
+        GONE_S: UNAVAILABLE at once (a dead node, dropped by DDS after its lease). Unseen for
+        less (a discovery flap on a loaded machine; the answer may have been lost in it): the
+        request is sent again when the peer is back. A cancel stops the wait; a peer that was
+        computing finishes its call and its late answer is dropped."""
+        name, t_call = cli.srv_name, time.monotonic()
+        fut, done = None, threading.Event()
+        while True:
+            now = time.monotonic()
+            if cli.service_is_ready():
+                self.seen.add(name)
+                self.gone_since.pop(name, None)
+                if fut is None:
+                    fut, done = cli.call_async(request), threading.Event()
+                    fut.add_done_callback(lambda _, d=done: d.set())
+            else:
+                if fut is not None:
+                    cli.remove_pending_request(fut)
+                    fut = None
+                if name in self.seen:
+                    if now - self.gone_since.setdefault(name, now) >= GONE_S:
+                        raise GraspNodesError(Status.UNAVAILABLE, f"{stage}: service {name} is gone "
+                                                                  f"(unseen for {GONE_S:g} s)")
+                elif now - t_call >= self.node.cfg.service_wait_s:
+                    raise GraspNodesError(Status.UNAVAILABLE, f"{stage}: service {name} is not available")
+            wait = min(FEEDBACK_PERIOD_S, max(deadline.left(), 0.0))
+            if fut is not None and done.wait(wait):
+                break
+            if fut is None:
+                time.sleep(wait)
+            if deadline.cancelled() or deadline.left() <= 0:
+                if fut is not None:
+                    cli.remove_pending_request(fut)
+                if deadline.cancelled():
+                    raise GraspNodesError(Status.CANCELED, f"{stage}: canceled while waiting for {name}")
+                raise GraspNodesError(Status.TIMEOUT, f"{stage}: no answer from {name} within the deadline")
         res = fut.result()
         if res is None:
             raise GraspNodesError(Status.UNAVAILABLE, f"{stage}: {cli.srv_name} failed")

@@ -11,6 +11,7 @@ from grasp_msgs.srv import GenerateGrasps
 from rosharness import ROOT, wait_for
 
 from grasp_nodes.demo import GraphSession
+from grasp_nodes.nodes.grasp_planner import GONE_S
 from grasp_nodes.planning.pipeline import PlannerConfig
 from grasp_nodes.status import Status
 
@@ -29,7 +30,7 @@ def plan_until_success(s, tries=3):
 
 # the DDS participant lease of config/dds/fastdds_localhost.xml: how long a killed node's
 # services stay visible to its peers
-LEASE_S = 1.0
+LEASE_S = 2.0
 
 
 def timed_plan(s, timeout_s):
@@ -51,7 +52,7 @@ def test_killed_generators_then_restarted(domain_id, tmp_path):
         res = s.plan(INSTRUCTION, timeout_s=20.0)
         dt = time.monotonic() - t_kill
         assert res.status == Status.UNAVAILABLE and "generate" in res.message, res.message
-        assert dt < LEASE_S + 2.0, (res.message, dt)
+        assert dt < LEASE_S + GONE_S + 2.0, (res.message, dt)
         # the next one: the peer is known gone, UNAVAILABLE within a second
         res, dt = timed_plan(s, 20.0)
         assert res.status == Status.UNAVAILABLE and "generate" in res.message, res.message
