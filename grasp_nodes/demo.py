@@ -79,7 +79,8 @@ class GraphSession:
         self.node.create_subscription(String, "robot_description", keep("robot_description"), LATCHED_QOS)
         self.ex = SingleThreadedExecutor(context=self.ctx)
         self.ex.add_node(self.node)
-        threading.Thread(target=self.ex.spin, daemon=True).start()
+        self._spin = threading.Thread(target=self.ex.spin, daemon=True)
+        self._spin.start()
         try:
             self.graph.start_graph(NODES, self.params)
             self.plan_cli = self.node.create_client(PlanGrasp, "plan_grasp")
@@ -129,7 +130,10 @@ class GraphSession:
     def __exit__(self, *exc) -> None:
         import rclpy
         if hasattr(self, "ex"):
-            self.ex.shutdown()
+            # the spin thread must be out of its wait set before the node's entities go: an
+            # entity destroyed under a wait set being built has deadlocked rclpy (GIL held)
+            self.ex.shutdown(timeout_sec=5.0)
+            self._spin.join(timeout=5.0)
             self.node.destroy_node()
         rclpy.try_shutdown(context=self.ctx)
         self.exit_codes = self.graph.stop()

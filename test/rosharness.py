@@ -163,7 +163,9 @@ class InProcess:
     def close(self):
         import rclpy
         if hasattr(self, "ex"):
-            self.ex.shutdown()
+            self.ex.shutdown(timeout_sec=5.0)      # then out of the wait set before destroying
+            if hasattr(self, "_t"):
+                self._t.join(timeout=5.0)
         for n in getattr(self, "nodes", []) + ([self.client] if hasattr(self, "client") else []):
             n.destroy_node()
         rclpy.try_shutdown(context=self.ctx)
