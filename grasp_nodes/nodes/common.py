@@ -202,6 +202,10 @@ def answer_error(node: Node, response, e: Exception) -> None:
         response.message = f"internal error: {type(e).__name__}: {e}"
 
 
+#: Longest a node's executor waits before it checks again whether the context was shut down.
+SPIN_PERIOD_S = 0.25
+
+
 def run(node_factory: Callable[[], Node], multithreaded: bool | int = False, after_spin: Callable[[Node], int] | None = None,
         args=None) -> int:
     """Standard main(): init, build (ConfigError -> exit 2), spin until shutdown, clean up.
@@ -223,7 +227,11 @@ def run(node_factory: Callable[[], Node], multithreaded: bool | int = False, aft
                     if multithreaded else SingleThreadedExecutor())
         executor.add_node(node)
         try:
-            executor.spin()
+            # spin in bounded waits, not executor.spin(): a SIGINT whose wake-up of the wait set
+            # is lost left a node blocked in wait_set.wait() until bringup SIGKILLed it (seen in
+            # CI; faulthandler stacks in the node logs); every 0.25 s the context is checked
+            while node.context.ok():
+                executor.spin_once(timeout_sec=SPIN_PERIOD_S)
         except (KeyboardInterrupt, ExternalShutdownException):
             pass
         except Exception:  # noqa: BLE001
