@@ -288,8 +288,9 @@ def test_bag_player_loop_and_exit_when_done():
         wait_for(lambda: node.played > total + 1, timeout=10.0, what="a second pass")
         # loop off and exit_when_done still true: it ends at the end of this pass and shuts down
         assert set_param(g, "/bag_player", "loop", False).successful
+        at_off = node.played               # the pass it was in when loop went off ends, no more
         wait_for(lambda: not g.ctx.ok(), timeout=10.0, what="the player to shut down at the end")
-        assert node.played <= 2 * total + total
+        assert node.played <= at_off + total
     finally:
         node.close()
         g.close()
