@@ -21,6 +21,8 @@ Parse and grounding run once per trial and every method gets the same scene, par
   single arm, no load-aware order after the screen's tiers; dual arm, no weight check of pairs);
 * ``ours_tight``: the same candidates, every jaw pre-shaped to the tight opening (``open_wide``
   off: no full-stroke opening where it would be collision-free);
+* ``ours_noreach``: the same candidates without the reach bound (``reach_filter`` off: the
+  candidates no IK can reach are not dropped before IK and pair selection);
 * ``ours_gt``: the same with ground-truth grounding (object and part points from the renderer's
   labels, on the same noisy depth, with the grounding node's outlier removal), separating
   perception failures from grasp failures;
@@ -52,8 +54,9 @@ import numpy as np
 
 from .tasks import DUAL, SEED_BASE, SINGLE, paper_scene, scene_seed
 
-SINGLE_METHODS = ("ours", "ours_noscreen", "ours_noweight", "ours_tight", "ours_gt", "unconstrained", "antipodal")
-DUAL_METHODS = ("ours", "ours_noweight", "ours_tight", "ours_gt", "fps_knn")
+SINGLE_METHODS = ("ours", "ours_noscreen", "ours_noweight", "ours_tight", "ours_noreach", "ours_gt", "unconstrained",
+                  "antipodal")
+DUAL_METHODS = ("ours", "ours_noweight", "ours_tight", "ours_noreach", "ours_gt", "fps_knn")
 
 
 @dataclass
@@ -264,6 +267,8 @@ def _method_planner(m: str, base, memo: dict, scene, frame, seed: int):
         planner = planner.with_config(screen_single=False)
     if m == "ours_tight":        # the ablation of the commanded opening: always the pre-shape
         planner = planner.with_config(open_wide=False)
+    if m == "ours_noreach":      # the ablation of the reach bound: every candidate goes to IK
+        planner = planner.with_config(reach_filter=False)
     if m == "ours_noweight":     # the ablation of the weight-aware order (single) and check (dual)
         planner = planner.with_config(weight_check=False)
     kw = {"ours_gt": dict(ground=_gt_ground(scene, frame)),

@@ -78,6 +78,8 @@ class PlannerConfig:
                                       # (0 = any age); a stale or missing camera is NO_DATA
     open_wide: bool = True            # command the full opening where it is collision-free on the
                                       # cloud and table; else (and when False) the tight pre-shape
+    reach_filter: bool = True         # drop the candidates whose grasp or pre-grasp no IK can reach
+                                      # (grasp_nodes.kinematics.reach: a provable bound)
 
     def validate(self) -> "PlannerConfig":
         if self.num_samples < 1 or self.num_returned < 1 or self.max_ik_attempts < 1:
@@ -248,6 +250,10 @@ class Planner:
         self.gripper = gripper
         self.vocabulary = vocabulary if vocabulary is not None else load_vocabulary()
 
+    def _reach(self):
+        from ..kinematics.reach import default_reach_bound
+        return default_reach_bound(self.gripper.name)
+
     def with_config(self, **changes) -> "Planner":
         return Planner(replace(self.cfg, **changes), self.stages, self.gripper, self.vocabulary)
 
@@ -300,6 +306,16 @@ class Planner:
                         continue
                     errors[arm] = e
                     return
+                if len(c) and self.cfg.reach_filter:
+                    keep = self._reach().within(arm, c.poses, self.cfg.pregrasp_offset_m)
+                    if not keep.any():
+                        if attempt < self.cfg.generate_retries:
+                            continue
+                        errors[arm] = _StageError("ik", GraspNodesError(Status.NO_IK, (
+                            f"generate ({arm} arm): all {len(c)} candidates out of the arm's reach (the wrist "
+                            "beyond the span of its shoulder and elbow)")))
+                        return
+                    c = c.take(np.flatnonzero(keep))
                 if len(c) and self.cfg.open_wide:
                     c = replace(c, widths=commanded_openings(c.poses, c.widths, grounded.object_points,
                                                              self.gripper, self.cfg.table_z))
@@ -347,9 +363,16 @@ class Planner:
     def _plan_single(self, res: PlanResult, dl: Deadline, parsed: ParseResult, grounded: Grounded) -> None:
         last: _StageError | None = None
         for arm in self._single_arm_order(parsed, grounded):
-            cands = self._generate(res, dl, grounded, [(arm, 0)])[arm]
+            try:
+                cands = self._generate(res, dl, grounded, [(arm, 0)])[arm]
+            except _StageError as e:
+                if e.err.status != Status.NO_IK:       # out of this arm's reach: the other may reach
+                    raise
+                last = _chain(last, e)
+                continue
             if not len(cands):
-                last = _StageError("generate", GraspNodesError(Status.NO_GRASP, f"no candidates for the {arm} arm"))
+                last = _chain(last, _StageError("generate", GraspNodesError(
+                    Status.NO_GRASP, f"no candidates for the {arm} arm")))
                 continue
             if self.cfg.screen_single and len(grounded.object_points) >= 10:
                 mass = self._mass_prior(parsed.object) if self.cfg.weight_check else 0.0
@@ -363,7 +386,8 @@ class Planner:
                     res.grasps = [_planned(arm, cands, i)]
                     res.solutions = [sol]
                     return
-                last = _StageError("ik", GraspNodesError(Status.NO_IK, f"ik: {arm} arm: {_why(sol)}"))
+                arm_last = _StageError("ik", GraspNodesError(Status.NO_IK, f"ik: {arm} arm: {_why(sol)}"))
+            last = _chain(last, arm_last)
         raise last or _StageError("generate", GraspNodesError(Status.NO_GRASP, "no candidates"))
 
     def _mass_prior(self, category: str) -> float:
@@ -416,6 +440,13 @@ class Planner:
                 R = R[R != j]
                 queue = [q for q in queue if q[1] != j]
         raise last or _StageError("ik", GraspNodesError(Status.NO_IK, "no reachable pair"))
+
+
+def _chain(first: "_StageError | None", then: "_StageError") -> "_StageError":
+    """One arm's failure after another's: the message keeps both (the status is the later's)."""
+    if first is None:
+        return then
+    return _StageError(then.stage, GraspNodesError(then.err.status, f"{first.err.message}; then {then.err.message}"))
 
 
 def _planned(arm: str, c: ArmCandidates, i: int) -> PlannedGrasp:

@@ -293,3 +293,44 @@ def test_the_plan_commands_the_opening_policy(open_wide):
         st = Scripted(single("left"), g, gen=lambda a, r, s: c, ik=lambda a, T: True)
         res = Planner(replace(CFG, open_wide=open_wide), st, G).plan("x")
         assert res.ok and res.grasps[0].width == pytest.approx(wide if open_wide else 0.01)
+
+
+def far_cands(n, near=0, y=0.0):
+    """``near`` reachable top-down candidates after ``n - near`` 1.6 m out (beyond either arm)."""
+    P = np.stack([top_down(1.6 + 0.01 * k, y) for k in range(n - near)] +
+                 [top_down(0.6 + 0.01 * k, y) for k in range(near)])
+    e = np.arange(n, dtype=float)
+    return ArmCandidates(P, np.full(n, 0.04), e, e, np.zeros(n))
+
+
+def test_candidates_out_of_reach_never_reach_ik():
+    st = Scripted(single("left"), grounded(0.1), gen=lambda a, r, s: far_cands(6, near=2), ik=lambda a, T: False)
+    res = Planner(CFG, st, G).plan("x")
+    assert res.status == Status.NO_IK
+    assert [c[1][0][1] for c in st.log if c[0] == "ik"] == [0.6, 0.61]      # only the two in reach
+    st = Scripted(single("left"), grounded(0.1), gen=lambda a, r, s: far_cands(6, near=2), ik=lambda a, T: False)
+    res = Planner(replace(CFG, reach_filter=False), st, G).plan("x")
+    assert sum(c[0] == "ik" for c in st.log) == CFG.max_ik_attempts           # the ablation tries them
+
+
+def test_an_arm_with_nothing_in_reach_hands_over_to_the_other():
+    def gen(arm, region, seed):
+        return far_cands(4) if arm == "left" else cands(3, y=-0.1)
+    st = Scripted(single(), grounded(0.2), gen=gen, ik=lambda a, T: True)
+    res = Planner(CFG, st, G).plan("x")
+    assert res.ok and [g.arm for g in res.grasps] == ["right"]
+    # the left arm got its retries (new seeds) before the right one was asked
+    assert [c[1] for c in st.log if c[0] == "generate"] == ["left"] * (1 + CFG.generate_retries) + ["right"]
+    st = Scripted(single(), grounded(0.2), gen=lambda a, r, s: far_cands(4), ik=lambda a, T: True)
+    res = Planner(CFG, st, G).plan("x")
+    assert res.status == Status.NO_IK and not any(c[0] == "ik" for c in st.log)
+    assert "left arm): all 4 candidates out of the arm's reach" in res.message
+    assert "right arm): all 4 candidates out of the arm's reach" in res.message
+
+
+def test_dual_pairs_are_selected_among_reachable_candidates():
+    st = Scripted(dual(), grounded(0.15, -0.15), gen=lambda a, r, s: far_cands(5, near=2, y=0.15 if a == "left" else -0.15),
+                  ik=lambda a, T: True)
+    res = Planner(CFG, st, G).plan("x")
+    assert res.ok
+    assert [c[1:3] for c in st.log if c[0] == "select"] == [(2, 2)]
