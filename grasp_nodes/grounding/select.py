@@ -16,6 +16,13 @@ CANDIDATE_PROB = 0.25      # an instance is a candidate when p(category) >= this
 SYNONYM_THRESHOLD = 0.65   # a bare-phrase cosine this high to a synonym is accepted (as the parser does)
 COLOUR_SHARE = 0.2         # an instance "is red" when >= this share of its points look red
 TIE_MARGIN = 0.25          # two candidates closer than this in score are "equally good"
+#: selection by elimination: when no instance is a candidate, an *unsure* one (its best guess
+#: below UNSURE_TOP) whose p(category) is at least ELIMINATION_MIN_PROB and ELIMINATION_RATIO
+#: times every other instance's is taken (the user says the object is there; the others are
+#: confidently something else)
+UNSURE_TOP = 0.5
+ELIMINATION_MIN_PROB = 0.1
+ELIMINATION_RATIO = 5.0
 
 
 @dataclass(eq=False)
@@ -131,6 +138,16 @@ def _describe(inst: Instance, names, table_rgb) -> str:
     return f"{c} {inst.category(names)} at x={x:.2f} y={y:+.2f}"
 
 
+def _by_elimination(instances: list[Instance], score: np.ndarray) -> list[int]:
+    """[k] for the one unsure instance the category can only be (see UNSURE_TOP), else []."""
+    k = int(np.argmax(score))
+    others = np.delete(score, k)
+    unsure = float(np.max(instances[k].category_probs)) < UNSURE_TOP
+    if unsure and score[k] >= ELIMINATION_MIN_PROB and (not len(others) or score[k] >= ELIMINATION_RATIO * others.max()):
+        return [k]
+    return []
+
+
 def select_target(instances: list[Instance], category: str | None, colour: str = "",
                   position: str = "", table_rgb=None, camera_xyz=None,
                   vocab: Vocabulary | None = None) -> int:
@@ -156,6 +173,8 @@ def select_target(instances: list[Instance], category: str | None, colour: str =
         score = np.array([i.category_probs[ci] for i in instances])
         cand = [k for k, i in enumerate(instances)
                 if score[k] >= CANDIDATE_PROB or int(np.argmax(i.category_probs)) == ci]
+        if not cand:
+            cand = _by_elimination(instances, score)
         if not cand:
             raise GraspNodesError(Status.UNKNOWN_OBJECT, f"no {category} in view; present: {present}")
     else:

@@ -212,6 +212,29 @@ def test_select_target_attributes_and_statuses():
     assert e.value.status == Status.UNKNOWN_OBJECT
 
 
+def _unsure(xyz, colour, probs: dict):
+    pr = np.full(len(NAMES), (1 - sum(probs.values())) / (len(NAMES) - len(probs)))
+    for c, p in probs.items():
+        pr[NAMES.index(c)] = p
+    return Instance(np.asarray(xyz, float), np.asarray(COLOUR_RGB[colour]) * 255 * 0.75, pr, 1000)
+
+
+def test_select_target_by_elimination():
+    """An unsure cluster (spatula 0.40, screwdriver 0.24, knife 0.20) among confidently
+    recognised others is the knife asked for; not when it is sure of being something else, when
+    another cluster is as likely a knife, or when its knife probability is negligible."""
+    others = [_inst("mug", (0.6, -0.1, -0.1), "orange", 0.96), _inst("bottle", (0.8, 0.0, -0.1), "black", 0.96)]
+    unsure = _unsure((0.8, -0.2, -0.15), "brown", {"spatula": 0.40, "screwdriver": 0.24, "knife": 0.20})
+    assert select_target(others + [unsure], "knife") == 2
+    for insts in (others + [_unsure((0.8, -0.2, -0.15), "brown", {"spatula": 0.70, "knife": 0.2})],    # sure
+                  others + [unsure, _unsure((0.7, 0.2, -0.15), "red", {"spatula": 0.45, "knife": 0.15})],  # rival
+                  others + [_unsure((0.8, -0.2, -0.15), "brown", {"spatula": 0.40, "screwdriver": 0.35,
+                                                                     "knife": 0.05})]):              # negligible
+        with pytest.raises(GraspNodesError) as e:
+            select_target(insts, "knife")
+        assert e.value.status == Status.UNKNOWN_OBJECT
+
+
 @pytest.mark.parametrize("colour", ["red", "green", "blue", "yellow", "white", "black", "orange",
                                     "purple", "pink", "brown"])
 def test_colour_name_of_albedo(colour):
