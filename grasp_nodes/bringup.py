@@ -93,6 +93,19 @@ class Graph:
     def dead(self) -> dict:
         return {k: p.returncode for k, p in self.procs.items() if p.poll() is not None}
 
+    def stop_one(self, key: str, timeout: float = 10.0) -> int:
+        """SIGINT to one process (``namespace/name`` or ``name``), wait, kill it if it stays;
+        it leaves the graph. Returns its exit code."""
+        p = self.procs.pop(key)
+        if p.poll() is None:
+            p.send_signal(signal.SIGINT)
+        try:
+            return p.wait(timeout)
+        except subprocess.TimeoutExpired:
+            os.killpg(p.pid, signal.SIGKILL)
+            p.wait(5)
+            return -signal.SIGKILL
+
     def stop(self, timeout: float = 30.0) -> dict:
         """SIGINT to every process, then one shared deadline for all of them to exit (all
         tear down at once on two cores; waiting in turn would give the first the least time)."""

@@ -91,28 +91,50 @@ class GraphSession:
                 (SelectGraspPair, "select_grasp_pair"), (SolveIK, "solve_ik"))] + [self.plan_cli]
             for cli in peers:
                 self._wait(cli.service_is_ready, f"the {cli.srv_name} service", self.timeout_s)
-            # loop the bag so the grounding node always has a recent synchronised frame
-            self.graph.start("bag_player", "", "-p", f"bag_path:={self.bag}", "-p", "loop:=true",
-                             "-p", "exit_when_done:=false")
-            self._wait(lambda: all(k in self.got for k in ("color", "info", "gt", "instruction",
-                                                           "robot_description")) and self.tf_static,
-                       "the bag's first frame, /tf_static and robot_description", self.timeout_s)
-            # part_grounding discovers the player on its own time: wait until it holds a frame
-            from .status import Status
-            ground_cli = peers[1]
-
-            def grounding_has_frame():
-                fut = ground_cli.call_async(GroundParts.Request(object=""))
-                self._wait(fut.done, "ground_parts", 10.0)
-                if fut.result().status == Status.NO_DATA:
-                    time.sleep(0.1)
-                    return False
-                return True
-            self._wait(grounding_has_frame, "part_grounding to receive a synchronised frame", self.timeout_s)
+            self._ground_cli = peers[1]
+            self._play(self.bag)
         except BaseException:
             self.__exit__(None, None, None)
             raise
         return self
+
+    def _play(self, bag: Path) -> None:
+        """Loop ``bag`` (so the grounding node always has a recent synchronised frame) and wait
+        until part_grounding holds one of its frames."""
+        from grasp_msgs.srv import GroundParts
+
+        from .bags.scenebag import read_scene_frames
+        from .conversions import stamp_to_ns
+        from .status import Status
+        stamps = {f.stamp_ns for f in read_scene_frames(bag)}
+        for key in ("color", "info", "gt", "instruction"):     # the bag's; the graph's stay
+            self.got.pop(key, None)
+        self.graph.start("bag_player", "", "-p", f"bag_path:={bag}", "-p", "loop:=true",
+                         "-p", "exit_when_done:=false")
+        self._wait(lambda: all(k in self.got for k in ("color", "info", "gt", "instruction",
+                                                       "robot_description")) and self.tf_static,
+                   "the bag's first frame, /tf_static and robot_description", self.timeout_s)
+
+        # part_grounding discovers the player on its own time: wait until it holds a frame of
+        # this bag (by stamp: a bag switched to must not be planned on the last one's frame)
+        def grounding_has_frame():
+            fut = self._ground_cli.call_async(GroundParts.Request(object=""))
+            self._wait(fut.done, "ground_parts", 10.0)
+            r = fut.result()
+            if r.status == Status.NO_DATA or stamp_to_ns(r.header.stamp) not in stamps:
+                time.sleep(0.1)
+                return False
+            return True
+        self._wait(grounding_has_frame, f"part_grounding to receive a synchronised frame of {bag.name}",
+                   self.timeout_s)
+        self.bag = Path(bag)
+
+    def switch_bag(self, bag: Path) -> int:
+        """Replay another bag through the running graph: stop the player (returns its exit
+        code), start one on ``bag`` and wait until part_grounding holds a frame of it."""
+        code = self.graph.stop_one("bag_player")
+        self._play(Path(bag))
+        return code
 
     def plan(self, text: str | None = None, timeout_s: float | None = None):
         from grasp_msgs.srv import PlanGrasp

@@ -25,6 +25,12 @@ def domain_id() -> int:
     return next(ros_domain_ids)
 
 
+@pytest.fixture(scope="module")
+def domain_id_module() -> int:
+    """A ROS_DOMAIN_ID for one test module's shared graph (unique in this pytest process)."""
+    return next(ros_domain_ids)
+
+
 @pytest.fixture(scope="session")
 def root() -> Path:
     return ROOT

@@ -4,8 +4,8 @@ rosbag2_bagfile_information:
   duration:
     nanoseconds: 200000000
   starting_time:
-    nanoseconds_since_epoch: 1700000000000000000
-  message_count: 16
+    nanoseconds_since_epoch: 1700000070000000000
+  message_count: 17
   topics_with_message_count:
   - topic_metadata:
       name: /camera/color/image_raw
@@ -139,6 +139,28 @@ rosbag2_bagfile_information:
         avoid_ros_namespace_conventions: false
       type_description_hash: RIHS01_df668c740482bbd48fb39d76a70dfd4bd59db1288021743503259e948f6b1a18
     message_count: 1
+  - topic_metadata:
+      name: /tf_static
+      type: tf2_msgs/msg/TFMessage
+      serialization_format: cdr
+      offered_qos_profiles:
+      - history: keep_last
+        depth: 1
+        reliability: reliable
+        durability: transient_local
+        deadline:
+          sec: 0
+          nsec: 0
+        lifespan:
+          sec: 0
+          nsec: 0
+        liveliness: automatic
+        liveliness_lease_duration:
+          sec: 0
+          nsec: 0
+        avoid_ros_namespace_conventions: false
+      type_description_hash: RIHS01_e369d0f05a23ae52508854b66f6aa0437f3449d652e8cbf22d5abe85d020f087
+    message_count: 1
   compression_format: ''
   compression_mode: ''
   relative_file_paths:
@@ -146,10 +168,10 @@ rosbag2_bagfile_information:
   files:
   - path: basin_rim_0.mcap
     starting_time:
-      nanoseconds_since_epoch: 1700000000000000000
+      nanoseconds_since_epoch: 1700000070000000000
     duration:
       nanoseconds: 200000000
-    message_count: 16
+    message_count: 17
   custom_data:
     writer: grasp_nodes
   ros_distro: jazzy

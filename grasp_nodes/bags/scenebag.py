@@ -179,13 +179,23 @@ def ground_truth_msg(scene, frame, stamp_ns: int, camera_frame: str, base_frame:
 def write_synthetic_scene_bag(path, seed: int, target: str, instruction: str, n_frames: int = 3,
                               period_s: float = 0.1, n_objects=(2, 4), start_ns: int = 1_700_000_000_000_000_000,
                               cell=None) -> dict:
-    """Compose a tabletop scene around ``target``, render ``n_frames`` noisy RGB-D frames of it
-    (static scene, fresh sensor noise each frame) and write them with ground truth and the
-    instruction as a scene bag. Returns a summary (objects, frames)."""
-    from ..scenes import compose_scene, render_frame
+    """Compose a tabletop scene around ``target`` and write it as a scene bag
+    (:func:`write_scene_bag`). Returns a summary (objects, frames)."""
+    from ..scenes import compose_scene
     cell = cell or load_cell_config()
     scene = compose_scene(seed, target=target, n_objects=n_objects, cell=cell)
-    rng = np.random.default_rng(seed)
+    return write_scene_bag(path, scene, instruction, n_frames=n_frames, period_s=period_s, start_ns=start_ns,
+                           cell=cell)
+
+
+def write_scene_bag(path, scene, instruction: str, n_frames: int = 3, period_s: float = 0.1,
+                    start_ns: int = 1_700_000_000_000_000_000, cell=None) -> dict:
+    """Render ``n_frames`` noisy RGB-D frames of a composed scene (static scene, fresh sensor
+    noise each frame, the noise seeded by the scene's seed) and write them with ground truth and
+    the instruction as a scene bag. Returns a summary (objects, frames)."""
+    from ..scenes import render_frame
+    cell = cell or load_cell_config()
+    rng = np.random.default_rng(scene.seed)
     cam = cell.camera
     with SceneBagWriter(path, camera_frame=cell.camera_frame, base_frame=cell.base_frame) as w:
         w.write_instruction(instruction, start_ns)
@@ -194,5 +204,5 @@ def write_synthetic_scene_bag(path, seed: int, target: str, instruction: str, n_
             fr = render_frame(scene, cam, rng=rng, noise=True)
             w.write_frame(st, fr.color, fr.depth, cam, cam.T_base_camera,
                           ground_truth_msg(scene, fr, st, cell.camera_frame, cell.base_frame))
-    return {"path": str(path), "seed": seed, "frames": n_frames, "instruction": instruction,
+    return {"path": str(path), "seed": scene.seed, "frames": n_frames, "instruction": instruction,
             "objects": [f"{c} {o.category}" for c, o in zip(scene.colours, scene.objects)]}

@@ -1,0 +1,86 @@
+"""The bag suite (grasp_nodes.bags.suite), replayed through the running graph, across processes.
+
+One graph serves every bag: the bag_player is replaced for each bag and the plan waits until
+part_grounding holds a frame of the new bag (by stamp). Each bag's plans are checked against
+its ground truth: the chosen grasps close on the requested part of the target object (contacts
+on its mesh, rebuilt from the recorded category, seed and pose), the IK solutions reproduce the
+grasp poses, and the grasps are stamped with a frame of this bag. Sampling is stochastic, so
+``PLANS`` plans are made and at least ``NEEDED`` must pass; a bag whose task is infeasible for
+a parallel jaw (expect "refuse") must be refused every time, with the reason.
+"""
+from __future__ import annotations
+
+import pytest
+from rosharness import ROOT
+
+from grasp_nodes.bags.scenebag import read_scene_frames
+from grasp_nodes.bags.suite import BY_NAME, N_FRAMES, SUITE, spec_scene
+from grasp_nodes.conversions import pose_to_matrix, stamp_to_ns
+from grasp_nodes.demo import GraphSession
+from grasp_nodes.evaluation import plan_errors
+from grasp_nodes.status import Status
+
+BAGS = ROOT / "bags"
+PLANS, NEEDED = 4, 2
+REFUSALS = 2
+MAX_SUITE_BYTES = 25 * 2**20
+
+
+def test_the_suite_is_what_is_bundled():
+    bundled = sorted(p.name for p in BAGS.iterdir() if (p / "metadata.yaml").is_file())
+    assert bundled == sorted(BY_NAME)
+    size = sum(f.stat().st_size for f in BAGS.rglob("*") if f.is_file())
+    assert size <= MAX_SUITE_BYTES, f"{size / 2**20:.1f} MiB"
+    modes = [s.mode for s in SUITE]
+    assert modes.count("single") >= 7 and modes.count("dual") >= 4
+    assert any(s.occluded for s in SUITE) and any(s.n_objects[0] >= 5 for s in SUITE)
+
+
+@pytest.mark.parametrize("spec", SUITE, ids=[s.name for s in SUITE])
+def test_each_bag_is_its_spec(spec):
+    """The bag holds the spec's instruction and the scene its seed composes (regenerated here)."""
+    frames = read_scene_frames(BAGS / spec.name)
+    assert len(frames) == N_FRAMES and all(f.instruction == spec.instruction for f in frames)
+    gt = frames[0].ground_truth
+    scene = spec_scene(spec, SUITE.index(spec))
+    assert list(gt.categories) == [o.category for o in scene.objects]
+    assert list(gt.object_seeds) == [int(o.seed) for o in scene.objects]
+    for pose, T in zip(gt.object_poses, scene.poses):
+        assert abs(pose_to_matrix(pose) - T).max() < 1e-9
+
+
+@pytest.fixture(scope="module")
+def graph(tmp_path_factory, domain_id_module):
+    log_dir = tmp_path_factory.mktemp("suite_logs")
+    with GraphSession(BAGS / SUITE[0].name, log_dir, domain_id=domain_id_module, timeout_s=120) as s:
+        s.player_codes = []
+        yield s
+    assert all(code == 0 for code in s.exit_codes.values()), s.exit_codes
+    assert all(code == 0 for code in s.player_codes), s.player_codes
+
+
+@pytest.mark.parametrize("spec", SUITE, ids=[s.name for s in SUITE])
+def test_bag_replays_to_its_expected_plan(graph, spec):
+    bag = BAGS / spec.name
+    if graph.bag != bag:
+        graph.player_codes.append(graph.switch_bag(bag))
+    frames = read_scene_frames(bag)
+    stamps = {f.stamp_ns for f in frames}
+    gt = frames[0].ground_truth
+    if spec.expect == "refuse":
+        for _ in range(REFUSALS):
+            res = graph.plan(timeout_s=30.0)
+            assert res.status in (Status.NO_GRASP, Status.NO_IK) and res.message, (Status(res.status).name,
+                                                                                  res.message)
+            assert res.parsed.object == spec.target
+        return
+    results = []
+    for _ in range(PLANS):
+        res = graph.plan(timeout_s=30.0)
+        errors = plan_errors(res, gt, spec.target, spec.part, spec.mode)
+        if not errors and any(stamp_to_ns(g.pose.header.stamp) not in stamps for g in res.grasps):
+            errors = ["grasps stamped with a frame of another bag"]
+        results.append(errors)
+        assert res.parsed.object == spec.target and tuple(res.parsed.parts) == spec.parts
+    good = sum(not e for e in results)
+    assert good >= NEEDED, f"{good}/{PLANS} plans passed: {results}"
