@@ -283,7 +283,9 @@ def _trial(task) -> dict:
     """One scene: every method planned by the shipped Planner, then executed in the judge."""
     from ..planning.local import Frame
     from ..scenes import render_frame
-    mode, category, index = task
+    # (mode, category, index) runs every method and the oracle; a 5-tuple names the methods
+    # and whether the oracle runs (an ablation benchmark: bench/reach.py)
+    mode, category, index = task[:3]
     text = (SINGLE if mode == "single" else DUAL)[category]
     seed = scene_seed(category, index)
     scene = paper_scene(category, index, _CTX["cell"])
@@ -291,7 +293,7 @@ def _trial(task) -> dict:
     base = _CTX["stages"]
     base.frame = Frame(frame.color, frame.depth, _CTX["cell"].camera, frame.T_base_camera)
     memo: dict = {}
-    methods = SINGLE_METHODS if mode == "single" else DUAL_METHODS
+    methods = task[3] if len(task) > 3 else (SINGLE_METHODS if mode == "single" else DUAL_METHODS)
     out = {"category": category, "seed": seed, "mode": mode}
     for m in methods:
         o = Outcome()
@@ -310,7 +312,8 @@ def _trial(task) -> dict:
             o.success = o.lifted and o.part_hit
             o.stage = "ok" if o.success else ("off_part" if o.lifted else f"sim:{reason}")
         out[m] = o.__dict__
-    out["oracle"] = _oracle(scene, mode, category, text)
+    if len(task) <= 3 or task[4]:
+        out["oracle"] = _oracle(scene, mode, category, text)
     return out
 
 
@@ -340,8 +343,9 @@ def run_trials(tasks, workers: int = 1, log=None) -> list[dict]:
         for k, t in enumerate(tasks):
             out.append(_trial(t))
             if log:
-                log(f"[{k + 1}/{len(tasks)}] {t}: " + " ".join(
-                    f"{m}={out[-1][m]['stage']}" for m in (SINGLE_METHODS if t[0] == "single" else DUAL_METHODS)))
+                log(f"[{k + 1}/{len(tasks)}] {t[:3]}: " + " ".join(
+                    f"{m}={out[-1][m]['stage']}" for m in (t[3] if len(t) > 3 else
+                                                           SINGLE_METHODS if t[0] == "single" else DUAL_METHODS)))
         return out
     import multiprocessing as mp
     ctx = mp.get_context("spawn")
@@ -354,10 +358,10 @@ def run_trials(tasks, workers: int = 1, log=None) -> list[dict]:
     return sorted(out, key=lambda r: (r["mode"] != "single", r["category"], r["seed"]))
 
 
-def summarise(trials: list[dict]) -> dict:
+def summarise(trials: list[dict], single_methods=SINGLE_METHODS, dual_methods=DUAL_METHODS) -> dict:
     """Flat headline keys plus per-object tables and stage-failure counts."""
     out: dict = {}
-    for mode, methods, cats in (("single", SINGLE_METHODS, SINGLE), ("dual", DUAL_METHODS, DUAL)):
+    for mode, methods, cats in (("single", single_methods, SINGLE), ("dual", dual_methods, DUAL)):
         rows = [t for t in trials if t["mode"] == mode]
         if not rows:
             continue
