@@ -152,6 +152,41 @@ def commanded_openings(poses, widths, cloud, gripper, table_z: float | None = No
     return w
 
 
+CENTRE_MAX_SHIFT = 0.006      # m, the most a grasp is moved along its closing axis by centring
+CENTRE_MIN_SHIFT = 0.001      # m, offsets below this are left alone
+
+
+def centre_on_cloud(poses, widths, cloud, gripper, table_z: float | None = None):
+    """(poses, widths): each grasp moved along its closing axis (grasp x) to the middle of the
+    observed points between its pads, with its tight opening recomputed (:func:`grasp_widths`).
+
+    The fingers of Baxter's gripper close symmetrically: on a grasp whose centre is off the
+    part's middle one finger touches first and pushes the object (or, on a thin handle, the
+    other finger closes past it). A shift of at most ``CENTRE_MAX_SHIFT`` is applied where the
+    moved gripper stays free of the cloud (and above ``table_z``) at the new opening; elsewhere
+    the grasp is kept as it was."""
+    P = np.array(poses, float).reshape(-1, 4, 4)
+    w = np.broadcast_to(np.asarray(widths, float), (len(P),)).copy()
+    cloud = np.asarray(cloud, float).reshape(-1, 3)
+    if len(P) == 0 or len(cloud) == 0:
+        return P, w
+    shift = np.zeros(len(P))
+    for i, T in enumerate(P):
+        Q, idx = _pad_slab(cloud, gripper, T, w[i])
+        if len(idx):
+            shift[i] = 0.5 * (Q[idx, 0].min() + Q[idx, 0].max())
+    move = (np.abs(shift) >= CENTRE_MIN_SHIFT) & (np.abs(shift) <= CENTRE_MAX_SHIFT)
+    if not move.any():
+        return P, w
+    C = P[move].copy()
+    C[:, :3, 3] += shift[move, None] * C[:, :3, 0]
+    wc = grasp_widths(C, cloud, gripper)
+    free = cloud_collision_free(C, wc, cloud, gripper, table_z)
+    idx = np.flatnonzero(move)[free]
+    P[idx], w[idx] = C[free], wc[free]
+    return P, w
+
+
 _DENSE_LIMIT = 2_000_000      # poses x points above which grasp_widths crops per grasp
 REGION_MARGIN = 0.004         # m, the closing region's allowance beyond the pads' width
 

@@ -47,7 +47,7 @@ from typing import Protocol, Sequence
 import numpy as np
 
 from ..cellconfig import cell_parameters
-from ..grasping.cloud import commanded_openings
+from ..grasping.cloud import centre_on_cloud, commanded_openings
 from ..gripper import GripperModel
 from ..kinematics.ik import TargetSolution
 from ..parsing.result import ParseResult, Region
@@ -78,6 +78,8 @@ class PlannerConfig:
                                       # (0 = any age); a stale or missing camera is NO_DATA
     open_wide: bool = True            # command the full opening where it is collision-free on the
                                       # cloud and table; else (and when False) the tight pre-shape
+    centre: bool = True               # move each grasp along its closing axis to the middle of the
+                                      # observed points between its pads (grasping.cloud.centre_on_cloud)
     reach_filter: bool = True         # drop the candidates whose grasp or pre-grasp no IK can reach
                                       # (grasp_nodes.kinematics.reach: a provable bound)
 
@@ -306,6 +308,9 @@ class Planner:
                         continue
                     errors[arm] = e
                     return
+                if len(c) and self.cfg.centre:
+                    P, W = centre_on_cloud(c.poses, c.widths, grounded.object_points, self.gripper, self.cfg.table_z)
+                    c = replace(c, poses=P, widths=W)
                 if len(c) and self.cfg.reach_filter:
                     keep = self._reach().within(arm, c.poses, self.cfg.pregrasp_offset_m)
                     if not keep.any():

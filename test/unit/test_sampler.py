@@ -223,3 +223,40 @@ def test_part_contact_needs_the_contact_inside_the_pad():
         H = np.eye(4)[None]
         assert part_contact_mask(H, rod, rod, g, pad_inset=0.0)[0]
         assert part_contact_mask(H, rod, rod, g)[0] == expect
+
+
+def _bar(x0, x1, n=400, seed=0):
+    """Points of a 12 mm-long bar along y whose faces across the jaw lie at x0 and x1."""
+    rng = np.random.default_rng(seed)
+    return np.c_[rng.uniform(x0, x1, n), rng.uniform(-0.006, 0.006, n), rng.uniform(-0.01, 0.01, n)]
+
+
+def test_centring_moves_the_grasp_to_the_middle_of_the_points_between_the_pads():
+    from grasp_nodes.grasping.cloud import CENTRE_MAX_SHIFT, centre_on_cloud
+    g = load_gripper("baxter_electric")
+    pts = _bar(0.001, 0.011)                      # a 10 mm handle 6 mm off the grasp centre
+    P, W = centre_on_cloud(np.eye(4)[None], [g.max_width], pts, g)
+    assert P[0, 0, 3] == pytest.approx(0.006, abs=5e-4) and np.allclose(P[0, :3, :3], np.eye(3))
+    assert W[0] == pytest.approx(grasp_widths(P, pts, g)[0]) and W[0] < 0.02      # tight, symmetric now
+    # a small offset is left alone, and one beyond CENTRE_MAX_SHIFT too (not this grasp's part)
+    P2, W2 = centre_on_cloud(np.eye(4)[None], [0.03], _bar(-0.0052, 0.0058), g)
+    assert np.array_equal(P2[0], np.eye(4)) and W2[0] == 0.03
+    far = _bar(0.012, 0.016)
+    assert 0.5 * (0.012 + 0.016) > CENTRE_MAX_SHIFT
+    assert np.array_equal(centre_on_cloud(np.eye(4)[None], [g.max_width], far, g)[0][0], np.eye(4))
+
+
+def test_centring_keeps_a_grasp_whose_moved_gripper_would_collide(monkeypatch):
+    from grasp_nodes.grasping.cloud import centre_on_cloud
+    g = load_gripper("baxter_electric")
+    seen = []
+
+    def collides(P, w, cloud, gripper, table_z=None):
+        seen.append((np.array(P), np.array(w), table_z))
+        return np.zeros(len(P), bool)
+    monkeypatch.setattr(cloud_geometry, "cloud_collision_free", collides)
+    P, W = centre_on_cloud(np.eye(4)[None], [0.03], _bar(0.001, 0.011), g, table_z=-0.18)
+    assert np.array_equal(P[0], np.eye(4)) and W[0] == 0.03
+    # the check was asked of the moved pose at its new opening, with the table
+    (Pm, wm, tz), = seen
+    assert Pm[0, 0, 3] == pytest.approx(0.006, abs=5e-4) and wm[0] < 0.02 and tz == -0.18

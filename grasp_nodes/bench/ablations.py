@@ -1,8 +1,9 @@
-"""`grasp-nodes bench reach`: the reach bound's ablation on the paper's benchmark scenes.
+"""`grasp-nodes bench ablations`: the planner's newest levers, each switched off, on the paper's scenes.
 
 The shipped planner (``ours``) against the same planner with ``reach_filter`` off
 (``ours_noreach``: every candidate goes to IK and pair selection, the ones no IK can reach
-included), on the first ``SCENES`` scenes of each of the paper's eleven tasks, executed in the
+included) and with ``centre`` off (``ours_nocentre``: grasps not moved to the middle of the
+observed points between the pads), on the first ``SCENES`` scenes of each of the paper's eleven tasks, executed in the
 judge exactly as `bench paper` does (same trial code, same scenes, same seeds; no oracle). The
 methods share each trial's parse, grounding and generation (computed once, by the first
 method), so ``plan_median_s`` of the first method includes the shared generation and the
@@ -16,7 +17,7 @@ import time
 from . import paper
 from .tasks import paper_tasks
 
-METHODS = ("ours", "ours_noreach")
+METHODS = ("ours", "ours_noreach", "ours_nocentre")
 SCENES = 10
 
 
