@@ -273,6 +273,8 @@ def _method_planner(m: str, base, memo: dict, scene, frame, seed: int):
         planner = planner.with_config(reach_filter=False)
     if m == "ours_nocentre":     # the ablation of centring on the cloud between the pads
         planner = planner.with_config(centre=False)
+    if m == "ours_nearcom":      # generation on the half of a long part nearer the COM first
+        planner = planner.with_config(near_com=True)
     if m == "ours_noweight":     # the ablation of the weight-aware order (single) and check (dual)
         planner = planner.with_config(weight_check=False)
     kw = {"ours_gt": dict(ground=_gt_ground(scene, frame)),
@@ -362,10 +364,12 @@ def run_trials(tasks, workers: int = 1, log=None) -> list[dict]:
     return sorted(out, key=lambda r: (r["mode"] != "single", r["category"], r["seed"]))
 
 
-def summarise(trials: list[dict], single_methods=SINGLE_METHODS, dual_methods=DUAL_METHODS) -> dict:
-    """Flat headline keys plus per-object tables and stage-failure counts."""
+def summarise(trials: list[dict], single_methods=None, dual_methods=None) -> dict:
+    """Flat headline keys plus per-object tables and stage-failure counts (of the methods named,
+    default the benchmark's own)."""
     out: dict = {}
-    for mode, methods, cats in (("single", single_methods, SINGLE), ("dual", dual_methods, DUAL)):
+    for mode, methods, cats in (("single", single_methods or SINGLE_METHODS, SINGLE),
+                                ("dual", dual_methods or DUAL_METHODS, DUAL)):
         rows = [t for t in trials if t["mode"] == mode]
         if not rows:
             continue

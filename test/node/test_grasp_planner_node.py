@@ -35,8 +35,11 @@ TABLE_Z = load_cell_config().table.height_m
 
 class FakeWorld:
     """What the fake peers see: one box-shaped object at `offset` (base frame); ``log`` records
-    what the planner asked of each peer, ``gen_status`` scripts the generators' answer."""
+    what the planner asked of each peer, ``gen_status`` scripts the generators' answer;
+    ``ik_shift`` (m, base x) moves every IK target out of reach inside arm_ik (the planner's reach
+    bound has passed them: a real IK failure)."""
     offset = np.array([0.7, 0.0, TABLE_Z])
+    ik_shift = 0.0
     present = {"keyboard", "mug"}
     delay_s = 0.0
     gen_status = Status.SUCCESS
@@ -106,6 +109,8 @@ class RecordingPairSelector(PairSelector):
 class RecordingArmIK(ArmIK):
     def _solve(self, request, response):
         WORLD.log.append(("ik", request.pregrasp_offset_m))
+        for t in request.targets:
+            t.pose.position.x += WORLD.ik_shift
         super()._solve(request, response)
 
 
@@ -125,6 +130,7 @@ def graph():
 def reset_world():
     WORLD.offset = np.array([0.7, 0.0, TABLE_Z])
     WORLD.delay_s = 0.0
+    WORLD.ik_shift = 0.0
     WORLD.gen_status = Status.SUCCESS
     WORLD.log = []
     yield
@@ -205,6 +211,7 @@ def test_unreachable_object(graph):
     WORLD.offset = np.array([1.9, 0.0, TABLE_Z])
     r, dt = plan(graph, "hold the keyboard with both hands", timeout=20)
     assert r.status == Status.NO_IK, r.message
+    assert "out of the arm's reach" in r.message and not any(e[0] == "ik" for e in WORLD.log)   # no IK spent
     assert dt < 20
 
 
@@ -277,8 +284,8 @@ def test_every_writable_parameter_changes_the_next_plan(graph):
     assert sorted(asked("generate")) == [("left_arm", 64, 7, 5), ("right_arm", 64, 7, 5)]
     assert asked("ground") == [(pytest.approx(0.3),)]
     assert asked("select") == [(pytest.approx(0.02),)] and asked("ik") == [(pytest.approx(0.05),)]
-    # max_ik_attempts: pairs tried on an unreachable object
-    WORLD.offset = np.array([1.9, 0.0, TABLE_Z])
+    # max_ik_attempts: pairs tried where every IK fails
+    WORLD.ik_shift = 1.2
     set_("max_ik_attempts", 2)
     r, _ = plan(graph, "hold the keyboard with both hands")
     assert r.status == Status.NO_IK and stages(r).count("ik") == 2, stages(r)
@@ -287,6 +294,7 @@ def test_every_writable_parameter_changes_the_next_plan(graph):
     assert stages(r).count("ik") == 3, stages(r)
     # generate_retries: new seeds while nothing survives (seed + attempt)
     WORLD.offset, WORLD.gen_status, WORLD.log = np.array([0.7, 0.15, TABLE_Z]), Status.NO_GRASP, []
+    WORLD.ik_shift = 0.0
     for retries in (0, 2):
         set_("generate_retries", retries)
         WORLD.log = []

@@ -20,10 +20,13 @@ def test_fps_knn_regions_are_far_apart_neighbourhoods():
     assert len(fps_knn_regions(pts[:10], k=64)[0]) == 10
 
 
-def _row(mode, cat, stages):
+def _row(mode, cat, stages: dict):
+    """A trial row: every method of the benchmark "ok" unless ``stages`` says otherwise."""
     methods = SINGLE_METHODS if mode == "single" else DUAL_METHODS
+    assert set(stages) <= set(methods), set(stages) - set(methods)
     r = {"mode": mode, "category": cat, "seed": 0, "parsed_object": cat}
-    for m, st in zip(methods, stages):
+    for m in methods:
+        st = stages.get(m, "ok")
         ok = st == "ok"
         r[m] = {"success": ok, "lifted": ok or st == "off_part", "cfr": st not in ("ground", "ik"),
                 "part_hit": ok, "stage": st, "plan_s": 1.0}
@@ -31,10 +34,10 @@ def _row(mode, cat, stages):
 
 
 def test_summary_rates_stages_and_tables():
-    rows = [_row("single", "mug", ["ok", "ok", "ok", "ok", "ok", "ground", "generate"]),
-            _row("single", "mug", ["off_part", "ok", "ok", "ok", "ik", "ok", "generate"]),
-            _row("single", "knife", ["ok", "sim:dropped", "ok", "ok", "ok", "ok", "ok"]),
-            _row("dual", "basin", ["ok", "ok", "ok", "select", "ik"])]
+    rows = [_row("single", "mug", {"unconstrained": "ground", "antipodal": "generate"}),
+            _row("single", "mug", {"ours": "off_part", "ours_gt": "ik", "antipodal": "generate"}),
+            _row("single", "knife", {"ours_noscreen": "sim:dropped"}),
+            _row("dual", "basin", {"ours_gt": "select", "fps_knn": "ik"})]
     s = summarise(rows)
     assert s["single_trials"] == 3 and s["dual_trials"] == 1
     assert s["single_gsr_ours"] == round(2 / 3, 3) and s["single_lifted_ours"] == 1.0
@@ -47,12 +50,15 @@ def test_summary_rates_stages_and_tables():
                                                      "part_hit": 0.5, "n": 2}
     assert s["dual_gsr_ours"] == 1.0 and s["dual_gsr_fps_knn"] == 0.0
     assert s["goal_single_gsr"] == 0.9 and s["goal_dual_gsr"] == 0.85
+    # a subset of methods (bench ablations) summarises only those
+    sub = summarise(rows, ("ours", "ours_noreach"), ("ours",))
+    assert "single_gsr_ours_noreach" in sub and "single_gsr_antipodal" not in sub and "dual_gsr_fps_knn" not in sub
 
 
 def test_summary_reports_the_oracle_ceiling_and_each_methods_ratio_to_it():
-    rows = [_row("single", "mug", ["ok", "ok", "ok", "ok", "ok", "ok", "generate"]),
-            _row("single", "mug", ["ik", "ok", "ok", "ok", "ik", "ok", "generate"]),
-            _row("single", "knife", ["ok", "ok", "ok", "ok", "ok", "ok", "ok"])]
+    rows = [_row("single", "mug", {"antipodal": "generate"}),
+            _row("single", "mug", {"ours": "ik", "ours_gt": "ik", "antipodal": "generate"}),
+            _row("single", "knife", {})]
     for r, ok in zip(rows, (True, False, True)):
         r["oracle"] = {"success": ok, "part": "handle", "reason": "ok" if ok else "ik", "wall_s": 1.0}
     s = summarise(rows)
