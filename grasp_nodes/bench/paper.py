@@ -273,8 +273,6 @@ def _method_planner(m: str, base, memo: dict, scene, frame, seed: int):
         planner = planner.with_config(reach_filter=False)
     if m == "ours_nocentre":     # the ablation of centring on the cloud between the pads
         planner = planner.with_config(centre=False)
-    if m == "ours_nearcom":      # generation on the half of a long part nearer the COM first
-        planner = planner.with_config(near_com=True)
     if m == "ours_noweight":     # the ablation of the weight-aware order (single) and check (dual)
         planner = planner.with_config(weight_check=False)
     kw = {"ours_gt": dict(ground=_gt_ground(scene, frame)),
