@@ -25,6 +25,8 @@ Parse and grounding run once per trial and every method gets the same scene, par
   candidates no IK can reach are not dropped before IK and pair selection);
 * ``ours_nocentre``: the same candidates, not centred on the observed points between the pads
   (``centre`` off, ``grasping.cloud.centre_on_cloud``);
+* ``ours_nopairretry`` (dual): no new generation when the first pair selection finds no
+  cooperative pair (``pair_retries`` off);
 * ``ours_gt``: the same with ground-truth grounding (object and part points from the renderer's
   labels, on the same noisy depth, with the grounding node's outlier removal), separating
   perception failures from grasp failures;
@@ -58,7 +60,8 @@ from .tasks import DUAL, SEED_BASE, SINGLE, paper_scene, scene_seed
 
 SINGLE_METHODS = ("ours", "ours_noscreen", "ours_noweight", "ours_tight", "ours_noreach", "ours_nocentre", "ours_gt",
                   "unconstrained", "antipodal")
-DUAL_METHODS = ("ours", "ours_noweight", "ours_tight", "ours_noreach", "ours_nocentre", "ours_gt", "fps_knn")
+DUAL_METHODS = ("ours", "ours_noweight", "ours_tight", "ours_noreach", "ours_nocentre", "ours_nopairretry", "ours_gt",
+                "fps_knn")
 
 
 @dataclass
@@ -273,6 +276,8 @@ def _method_planner(m: str, base, memo: dict, scene, frame, seed: int):
         planner = planner.with_config(reach_filter=False)
     if m == "ours_nocentre":     # the ablation of centring on the cloud between the pads
         planner = planner.with_config(centre=False)
+    if m == "ours_nopairretry":  # dual: no new generation when the candidates hold no pair
+        planner = planner.with_config(pair_retries=False)
     if m == "ours_noweight":     # the ablation of the weight-aware order (single) and check (dual)
         planner = planner.with_config(weight_check=False)
     kw = {"ours_gt": dict(ground=_gt_ground(scene, frame)),

@@ -12,7 +12,13 @@ Every planning decision is written here and only here:
   (the robot's left) goes to the left arm, and both arms generate (concurrently when the stages
   allow it);
 * generation retries with a new seed (``seed + attempt``; 0 stays nondeterministic) only when
-  nothing survived the generator's filters (NO_GRASP); any other failure ends the plan;
+  nothing survived the generator's filters (NO_GRASP); any other failure ends the plan; dual:
+  when the first pair selection on the candidates finds no cooperative pair, both arms
+  generate again with new seeds (``pair_retries``, ``generate_retries`` times);
+* each candidate is centred on the observed points between its pads (``centre``) and dropped
+  when no IK can reach its grasp or pre-grasp (``reach_filter``,
+  :mod:`grasp_nodes.kinematics.reach`); an arm left with none retries with a new seed, then
+  fails NO_IK (a single-arm task goes on to the other arm);
 * each candidate's commanded opening (``open_wide``): the full stroke where the fully open
   gripper is free of the object cloud and the table, else the tight pre-shape the generator
   gives (every observed point between the pads cleared by 5 mm a side);
@@ -80,6 +86,8 @@ class PlannerConfig:
                                       # cloud and table; else (and when False) the tight pre-shape
     centre: bool = True               # move each grasp along its closing axis to the middle of the
                                       # observed points between its pads (grasping.cloud.centre_on_cloud)
+    pair_retries: bool = True         # dual: no cooperative pair among the candidates (before any
+                                      # IK) -> both arms generate again, generate_retries times
     reach_filter: bool = True         # drop the candidates whose grasp or pre-grasp no IK can reach
                                       # (grasp_nodes.kinematics.reach: a provable bound)
 
@@ -242,6 +250,13 @@ class _StageError(Exception):
         self.stage, self.err = stage, err
 
 
+class _NoPair(Exception):
+    """The first pair selection on a set of candidates found no cooperative pair."""
+    def __init__(self, err: _StageError):
+        super().__init__(err.err.message)
+        self.err = err
+
+
 # ------------------------------------------------------------------------------ the planner
 class Planner:
     """The plan_grasp policy over a set of stages (see the module docstring)."""
@@ -292,14 +307,15 @@ class Planner:
         finally:
             res.timings.append((name, time.monotonic() - t))
 
-    def _generate(self, res, dl, grounded: Grounded, jobs: list[tuple[str, int]]) -> dict:
-        """arm -> ArmCandidates (reachable-first), retrying with new seeds on NO_GRASP."""
+    def _generate(self, res, dl, grounded: Grounded, jobs: list[tuple[str, int]], seed_offset: int = 0) -> dict:
+        """arm -> ArmCandidates (reachable-first), retrying with new seeds on NO_GRASP
+        (``seed + seed_offset + attempt``)."""
         out: dict = {}
         errors: dict = {}
 
         def work(arm, region):
             for attempt in range(1 + self.cfg.generate_retries):
-                seed = self.cfg.seed + attempt if self.cfg.seed else 0
+                seed = self.cfg.seed + seed_offset + attempt if self.cfg.seed else 0
                 try:
                     c = self._stage(res, f"generate_{arm}", "generate", dl, lambda: self.stages.generate(
                         arm, grounded, region, seed, self.cfg.num_samples, self.cfg.num_returned, dl))
@@ -407,8 +423,18 @@ class Planner:
                 Status.INTERNAL, f"dual-arm plan needs two regions, got {len(grounded.region_points)}"))
         ys = [float(np.mean(r[:, 1])) if len(r) else 0.0 for r in grounded.region_points]
         li, ri = (0, 1) if ys[0] >= ys[1] else (1, 0)
-        cands = self._generate(res, dl, grounded, [("left", li), ("right", ri)])
-        left, right = cands["left"], cands["right"]
+        rounds = 1 + self.cfg.generate_retries if self.cfg.pair_retries else 1
+        for k in range(rounds):
+            # no cooperative pair among these candidates (before any IK): generate both arms
+            # again with new seeds, as a generation that ends NO_GRASP is retried
+            cands = self._generate(res, dl, grounded, [("left", li), ("right", ri)], seed_offset=k * rounds)
+            try:
+                return self._pair_and_solve(res, dl, grounded, cands["left"], cands["right"])
+            except _NoPair as e:
+                if k + 1 == rounds:
+                    raise e.err from None
+
+    def _pair_and_solve(self, res: PlanResult, dl: Deadline, grounded: Grounded, left, right) -> None:
         mass = self._mass_prior(res.parsed.object) if self.cfg.weight_check else 0.0
         ask = PairAsk(self.cfg.collision_margin_m, mass, self.cfg.max_ik_attempts)
         L, R = np.arange(len(left)), np.arange(len(right))        # still selectable, indices into left/right
@@ -422,6 +448,8 @@ class Planner:
                     found = self._stage(res, "select", "select", dl, lambda: self.stages.select(
                         left.take(L), right.take(R), grounded, ask, dl))
                 except _StageError as e:
+                    if last is None and e.err.status == Status.NO_GRASP:
+                        raise _NoPair(e) from None
                     if last is None or e.err.status == Status.TIMEOUT:
                         raise
                     # the pairs that passed selection could not be reached: that is the cause

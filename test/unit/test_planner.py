@@ -334,3 +334,27 @@ def test_dual_pairs_are_selected_among_reachable_candidates():
     res = Planner(CFG, st, G).plan("x")
     assert res.ok
     assert [c[1:3] for c in st.log if c[0] == "select"] == [(2, 2)]
+
+
+def test_dual_without_a_cooperative_pair_generates_again_with_new_seeds():
+    calls = []
+
+    def sel(left, right):
+        calls.append(1)
+        if len(calls) < 3:
+            raise GraspNodesError(Status.NO_GRASP, "no cooperative pair: 9 pairs")
+        return PairChoice(0, 0)
+    st = Scripted(dual(), grounded(0.15, -0.15), gen=lambda a, r, s: cands(2, y=0.15 if a == "left" else -0.15),
+                  ik=lambda a, T: True, select=sel)
+    res = Planner(CFG, st, G).plan("x")
+    assert res.ok and len(calls) == 3
+    rounds = 1 + CFG.generate_retries
+    seeds = [c[3] for c in st.log if c[0] == "generate" and c[1] == "left"]
+    assert seeds == [CFG.seed + k * rounds for k in range(3)]            # a new seed each round
+    # every round without a pair: the plan ends NO_GRASP with the selection's reason
+    st = Scripted(dual(), grounded(0.15, -0.15), gen=lambda a, r, s: cands(2, y=0.15 if a == "left" else -0.15),
+                  ik=lambda a, T: True,
+                  select=lambda l, r: (_ for _ in ()).throw(GraspNodesError(Status.NO_GRASP, "no cooperative pair")))
+    res = Planner(CFG, st, G).plan("x")
+    assert res.status == Status.NO_GRASP and res.failed_stage == "select" and "no cooperative pair" in res.message
+    assert sum(c[0] == "generate" and c[1] == "left" for c in st.log) == rounds
