@@ -125,6 +125,25 @@ def spec_scene(spec: BagSpec, index: int, cell=None):
     raise RuntimeError(f"no scene within {OCCLUSION_SEARCH} seeds meets the bounds of {spec.name}")
 
 
+def expected_errors(res, spec: BagSpec, frames) -> list[str]:
+    """Why a PlanGrasp response is not what the bag expects (empty when it is): for a "plan"
+    bag, a plan correct against the bag's ground truth (:func:`grasp_nodes.evaluation.plan_errors`)
+    made on a frame of this bag; for a "refuse" bag, NO_GRASP or NO_IK with a reason.
+    ``frames``: the bag's :func:`~grasp_nodes.bags.scenebag.read_scene_frames`."""
+    from ..conversions import stamp_to_ns
+    from ..evaluation import plan_errors
+    from ..status import Status
+    if spec.expect == "refuse":
+        if res.status in (Status.NO_GRASP, Status.NO_IK) and res.message:
+            return []
+        return [f"{Status(res.status).name} on a task infeasible for a parallel jaw: {res.message}"]
+    errors = plan_errors(res, frames[0].ground_truth, spec.target, spec.part, spec.mode)
+    stamps = {f.stamp_ns for f in frames}
+    if not errors and any(stamp_to_ns(g.pose.header.stamp) not in stamps for g in res.grasps):
+        errors = ["grasps stamped with a frame of another bag"]
+    return errors
+
+
 def bag_start_ns(index: int) -> int:
     return START_NS + index * BAG_SPACING_NS
 

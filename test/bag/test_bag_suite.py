@@ -15,11 +15,9 @@ import pytest
 from rosharness import ROOT
 
 from grasp_nodes.bags.scenebag import read_scene_frames
-from grasp_nodes.bags.suite import BY_NAME, N_FRAMES, SUITE, spec_scene
-from grasp_nodes.conversions import pose_to_matrix, stamp_to_ns
+from grasp_nodes.bags.suite import BY_NAME, N_FRAMES, SUITE, expected_errors, spec_scene
+from grasp_nodes.conversions import pose_to_matrix
 from grasp_nodes.demo import GraphSession
-from grasp_nodes.evaluation import plan_errors
-from grasp_nodes.status import Status
 
 BAGS = ROOT / "bags"
 PLANS = 6
@@ -66,23 +64,16 @@ def test_bag_replays_to_its_expected_plan(graph, spec):
     if graph.bag != bag:
         graph.player_codes.append(graph.switch_bag(bag))
     frames = read_scene_frames(bag)
-    stamps = {f.stamp_ns for f in frames}
-    gt = frames[0].ground_truth
-    if spec.expect == "refuse":
-        for _ in range(REFUSALS):
-            res = graph.plan(timeout_s=30.0)
-            assert res.status in (Status.NO_GRASP, Status.NO_IK) and res.message, (Status(res.status).name,
-                                                                                  res.message)
-            assert res.parsed.object == spec.target
-        return
     results = []
-    for _ in range(PLANS):
+    for _ in range(REFUSALS if spec.expect == "refuse" else PLANS):
         res = graph.plan(timeout_s=30.0)
-        errors = plan_errors(res, gt, spec.target, spec.part, spec.mode)
-        if not errors and any(stamp_to_ns(g.pose.header.stamp) not in stamps for g in res.grasps):
-            errors = ["grasps stamped with a frame of another bag"]
         assert res.parsed.object == spec.target and tuple(res.parsed.parts) == spec.parts
+        errors = expected_errors(res, spec, frames)
+        if spec.expect == "refuse":          # every plan refused
+            assert not errors, errors
+            continue
         results.append(errors)
         if not errors:
             return
-    pytest.fail(f"no correct plan in {PLANS}: {results}")
+    if spec.expect == "plan":
+        pytest.fail(f"no correct plan in {PLANS}: {results}")
