@@ -218,7 +218,7 @@ def main(argv=None) -> int:
         heldout=dict(samples=int(len(yt)), success_rate=float(yt.mean()) if len(yt) else None,
                      ap_on_generator=ap_on, ap_offline=ap_off, ap_chance=float(yt.mean()) if len(yt) else None),
         wall_s=round(time.perf_counter() - t0, 1))
-    state = torch.load(args.ckpt, weights_only=False)
+    state = torch.load(args.ckpt, weights_only=True)
     extra = dict(state.get("extra", {}), global_threshold=gthr, part_threshold=pthr,
                  discriminator=metrics["heldout"])
     save_checkpoint(model, args.ckpt, extra, discriminators=dict(on_generator=d_on, offline=d_off))

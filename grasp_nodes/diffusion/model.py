@@ -213,7 +213,7 @@ def load_generator(path, device: str = "cpu") -> GraspEnergyModel:
         raise FileNotFoundError(f"diffusion checkpoint {p} not found; make it with "
                                 f"`{CHECKPOINT_COMMAND}`")
     try:
-        state = torch.load(p, map_location=device, weights_only=False)
+        state = torch.load(p, map_location=device, weights_only=True)
         model = GraspEnergyModel(ModelConfig(**state["config"]))
         model.load_state_dict(state["model"])
     except (KeyError, TypeError, AttributeError, RuntimeError, EOFError, ValueError,

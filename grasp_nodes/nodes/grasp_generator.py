@@ -117,6 +117,8 @@ class GraspGenerator(Node):
         response.status = int(Status.SUCCESS)
         response.message = (f"{len(response.grasps)} of {info['n_sampled']} sampled grasps "
                             f"({'part-guided' if part is not None else 'unconstrained'}) in {info['sample_s']:.2f} s"
+                            + ("; too few met the global-energy threshold, the best quarter kept"
+                               if info.get("energy_relaxed") else "")
                             + ("; none met the part-energy threshold, ranked by part energy" if info["relaxed"] else ""))
 
 
