@@ -17,12 +17,18 @@ import yaml
 from ..paths import project_root
 
 DATA = "benchmarks/data/instructions.yaml"
+#: the hand-written held-out set of session 6 (split "fresh"), kept apart from DATA and the
+#: calibration set: written before that session's parser changes, nothing tuned on it
+FRESH = "benchmarks/data/instructions_fresh.yaml"
 
 
 def load_set(path=None) -> list[dict]:
-    p = path or (project_root() / DATA)
-    with open(p, encoding="utf-8") as fh:
-        return yaml.safe_load(fh)["instructions"]
+    """The evaluation set: ``path``, or DATA and FRESH together."""
+    items = []
+    for p in ([path] if path else [project_root() / DATA, project_root() / FRESH]):
+        with open(p, encoding="utf-8") as fh:
+            items += yaml.safe_load(fh)["instructions"]
+    return items
 
 
 def score(item: dict, r) -> dict[str, bool]:
@@ -65,10 +71,10 @@ def evaluate(parser, items: list[dict]) -> tuple[dict, list[dict]]:
     out["all_fields_acc"] = _acc(rows, "all")
     attr = [v for r in rows for k, v in r.items() if k.startswith("attr_")]
     out["attributes_acc"] = round(sum(attr) / len(attr), 4) if attr else None
-    for split in ("main", "heldout"):
+    for split in ("main", "heldout", "fresh"):
         sub = [r for r in rows if r["split"] == split]
         out[f"{split}_n"] = len(sub)
-        for f in ("object", "parts", "all"):
+        for f in ("object", "parts", "mode", "all"):
             key = f"{split}_{'all_fields' if f == 'all' else f}_acc"
             out[key] = _acc(sub, f)
     return out, fails
