@@ -13,6 +13,9 @@
 #   description: optional short gloss ("a mug: a drinking cup with a handle ..."); the parser
 #                embeds it to match words that are not synonyms
 # parts.<name>.synonyms: words that name a part, shared across categories
+# same_place: {part word: part} other categories' part names for one of this category's parts
+#             (a hammer has no "shaft": the word means its handle; a bottle's "lid" is its cap)
+# parts.<name>.one_hand: a part one hand holds even on a large object (a pot's lid)
 # parts.<name>.description: optional short gloss of the part, embedded like the category ones
 categories:
   mug:
@@ -31,6 +34,7 @@ categories:
     description: "a pan: a shallow flat metal cooking pan with one long handle, for frying food on a stove"
   pot:
     parts: [body, handle, lid]
+    same_place: {cap: lid}
     repeated: [handle]
     synonyms: [pot, cooking pot, stockpot, casserole, dutch oven, cauldron]
     large: true
@@ -39,6 +43,7 @@ categories:
     description: "a pot: a deep round cooking vessel with two side handles and a lid, for boiling soup or pasta"
   kettle:
     parts: [body, handle, spout, lid]
+    same_place: {cap: lid}
     synonyms: [kettle, teapot, tea kettle, water kettle]
     large: false
     default_part: handle
@@ -46,6 +51,7 @@ categories:
     description: "a kettle: a vessel with a spout, a handle and a lid, for boiling water or brewing tea"
   knife:
     parts: [blade, handle]
+    same_place: {shaft: handle}
     synonyms: [knife, kitchen knife, chef knife, cleaver, blade]
     large: false
     default_part: handle
@@ -53,6 +59,7 @@ categories:
     description: "a knife: a hand tool with a thin metal blade and a handle, for cutting, slicing or stabbing"
   spatula:
     parts: [head, handle]
+    same_place: {shaft: handle}
     synonyms: [spatula, turner, flipper, scraper]
     large: false
     default_part: handle
@@ -60,6 +67,7 @@ categories:
     description: "a spatula: a kitchen utensil with a broad flat head on a long handle, for turning pancakes or burgers"
   hammer:
     parts: [head, handle]
+    same_place: {shaft: handle}
     synonyms: [hammer, mallet, claw hammer]
     large: false
     default_part: handle
@@ -67,6 +75,7 @@ categories:
     description: "a hammer: a tool with a heavy metal head on a handle, for driving nails or hitting things"
   bottle:
     parts: [body, cap]
+    same_place: {lid: cap}
     synonyms: [bottle, water bottle, flask, jar]
     large: false
     default_part: cap
@@ -121,6 +130,7 @@ parts:
     description: "the body: the main outer part of the object"
   lid:
     synonyms: [lid, cover, top cover]
+    one_hand: true
     description: "the lid: the removable cover on top of a container"
   spout:
     synonyms: [spout, nozzle, beak, snout]
@@ -133,6 +143,7 @@ parts:
     description: "the head: the wide or heavy working end, at the far end of the handle"
   cap:
     synonyms: [cap, top, stopper, cork, screw cap]
+    one_hand: true
     description: "the cap: the small screw-on top that seals the opening"
   rim:
     synonyms: [rim, edge, lip, brim, border]

@@ -23,6 +23,7 @@ class Category:
     default_part: str | None = None
     description: str | None = None   # optional gloss the parser embeds ("a mug: a drinking cup ...")
     mass_kg: tuple[float, float] | None = None   # real mass range (sourced in docs/judge.md), kg
+    same_place: dict = field(default_factory=dict)   # another category's part word -> this part
 
     def part_index(self, part: str) -> int:
         return self.parts.index(part)
@@ -34,6 +35,7 @@ class Vocabulary:
     part_synonyms: dict[str, tuple[str, ...]]
     colours: tuple[str, ...] = field(default=())
     part_descriptions: dict[str, str] = field(default_factory=dict)   # optional, per part name
+    one_hand_parts: frozenset = field(default_factory=frozenset)     # parts held with one hand
 
     @property
     def category_names(self) -> tuple[str, ...]:
@@ -48,10 +50,12 @@ def parse_vocabulary(data: dict) -> Vocabulary:
     """Build and validate a Vocabulary from the YAML structure; raises ValueError."""
     if not isinstance(data, dict) or "categories" not in data or "parts" not in data:
         raise ValueError("vocabulary needs top-level 'categories' and 'parts'")
-    parts, part_desc = {}, {}
+    parts, part_desc, one_hand = {}, {}, set()
     for name, spec in data["parts"].items():
         syn = tuple((spec or {}).get("synonyms", [])) or (name,)
         parts[str(name)] = syn
+        if (spec or {}).get("one_hand"):
+            one_hand.add(str(name))
         d = _description((spec or {}).get("description"), f"part {name!r}")
         if d:
             part_desc[str(name)] = d
@@ -75,10 +79,15 @@ def parse_vocabulary(data: dict) -> Vocabulary:
             mass = tuple(float(v) for v in mass)
             if len(mass) != 2 or not 0 < mass[0] <= mass[1] < 100:
                 raise ValueError(f"category {name!r}: mass_kg must be [low, high] kg with 0 < low <= high")
+        same = {str(k): str(v) for k, v in (spec.get("same_place") or {}).items()}
+        for word, p in same.items():
+            if word not in parts or p not in cparts or word in cparts:
+                raise ValueError(f"category {name!r}: same_place {word!r} -> {p!r} must map another "
+                                 "category's part name to one of this category's parts")
         cats[str(name)] = Category(str(name), cparts, rep, tuple(spec.get("synonyms", [name])),
                                    bool(spec.get("large", False)), dp,
-                                   _description(spec.get("description"), f"category {name!r}"), mass)
-    return Vocabulary(cats, parts, tuple(data.get("colours", [])), part_desc)
+                                   _description(spec.get("description"), f"category {name!r}"), mass, same)
+    return Vocabulary(cats, parts, tuple(data.get("colours", [])), part_desc, frozenset(one_hand))
 
 
 def _description(value, what: str) -> str | None:

@@ -420,7 +420,7 @@ instructions:
   object: pot
   parts:
   - lid
-  mode: dual
+  mode: single
   arm: null
   status: SUCCESS
   split: main
@@ -1425,7 +1425,7 @@ instructions:
   object: pot
   parts:
   - lid
-  mode: dual
+  mode: single
   arm: null
   status: SUCCESS
   split: main
@@ -1534,13 +1534,14 @@ instructions:
   - no_part
 - text: hold the kettle at the cap
   object: kettle
-  parts: []
+  parts:
+  - lid
   mode: single
   arm: null
-  status: NO_PART
+  status: SUCCESS
   split: main
   tags:
-  - no_part
+  - same_place
 - text: raise the grey canteen
   object: bottle
   parts:
@@ -2205,7 +2206,7 @@ instructions:
   object: pot
   parts:
   - lid
-  mode: dual
+  mode: single
   arm: null
   status: SUCCESS
   split: heldout
@@ -3054,7 +3055,7 @@ instructions:
   object: pot
   parts:
   - lid
-  mode: dual
+  mode: single
   arm: null
   status: SUCCESS
   split: heldout
@@ -3592,7 +3593,7 @@ instructions:
   object: pot
   parts:
   - lid
-  mode: dual
+  mode: single
   arm: null
   status: SUCCESS
   split: main

@@ -120,7 +120,8 @@ def expected(obj, parts=(), cue=None, arm=None, status="SUCCESS"):
     ps = named or ([c.default_part] if c.default_part else [])
     if arm:
         cue = "single"
-    mode = cue or ("dual" if len(named) == 2 else "dual" if c.large else "single")
+    one_hand = bool(named) and all(p in V.one_hand_parts for p in named)
+    mode = cue or ("dual" if len(named) == 2 else "single" if one_hand else "dual" if c.large else "single")
     if mode == "single":
         ps = ps[:1]
     elif len(ps) == 1 and ps[0] in c.repeated:
@@ -269,8 +270,10 @@ for c, p in [("mug", "spout"), ("mug", "lid"), ("bowl", "handle"), ("knife", "ca
              ("basin", "handle"), ("pot", "spout"), ("kettle", "cap"), ("bottle", "keys"),
              ("mug", "shaft"), ("knife", "rim")]:
     form = rng.choice(["{g} the {x} by its {p}", "{g} the {x} by the {p}", "hold the {x} at the {p}"])
-    add(form.format(g=rng.choice(GRASP), x=syn(c), p=p), expected(c, status="NO_PART"),
-        tags=["no_part"])
+    same = cat(c).same_place.get(p)      # another category's word for one of its parts
+    add(form.format(g=rng.choice(GRASP), x=syn(c), p=p),
+        expected(c, parts=[same]) if same else expected(c, status="NO_PART"),
+        tags=["same_place"] if same else ["no_part"])
 
 # invalid / no object / not English
 for t in ["", "   ", "hello", "pick it up", "grab it by the handle", "do something useful",

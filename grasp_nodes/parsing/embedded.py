@@ -49,6 +49,13 @@ _MODIFIER_SKIP = (L.DETERMINERS | L.FILLER_ADJ | L.PARTICLES | set(L.SIZE_WORDS)
                   | set(L.POSITION_WORDS) | {"me", "us", "you", "both", "two", "pair", "one", "of"})
 _BOUNDARY_WORDS = frozenset({"and", "or", "then", "but", "after", "before", "once", "while",
                              "when", "until", "so", "because"})
+#: words that start a clause of their own: a part named after one of them (or after a clause
+#: punctuation) is mentioned, not asked for ("by its handle, the spout is hot"), unless a
+#: part preposition introduces it again ("..., or by the spout")
+_CLAUSE_STARTERS = frozenset({"because", "since", "as", "while", "though", "although", "so", "but", "mind",
+                              "careful", "watch"})
+#: counts that name one instance of a (repeated) part: "by one handle", "by either handle"
+_ONE_WORDS = frozenset({"one", "single", "either", "a", "an"})
 
 
 @dataclass
@@ -80,6 +87,7 @@ class _Ctx:
     consumed: set[int] = field(default_factory=set)   # tokens used by arm/position cues
     notes: list[str] = field(default_factory=list)
     confidence: float = 1.0
+    one_instance: bool = False    # a count named one instance of a part ("by one handle")
 
 
 class EmbeddedParser:
@@ -760,11 +768,15 @@ class EmbeddedParser:
     def _parts(self, ctx: _Ctx, mentions: list[Mention], cat: Category, target: Mention):
         t = ctx.toks
         found: list[tuple[str, bool]] = []        # (part, grasp it twice)
+        last_end = None                           # where the last part asked for ended
         for pm in mentions:
             if not pm.is_part or (pm is target) or (pm.start >= target.start and pm.end <= target.end):
                 continue
             if pm.is_cat and pm.cats:
                 continue                          # it was used as an object word
+            if last_end is not None and self._in_another_clause(t, last_end, pm.start):
+                ctx.notes.append(f"'{pm.surface}' is mentioned, not asked for")
+                continue
             j = pm.start - 1
             while j >= 0 and t[j] in L.DETERMINERS:
                 j -= 1
@@ -776,6 +788,14 @@ class EmbeddedParser:
             if any(o.start == pm.end and o.is_part and not o.is_cat for o in mentions):
                 continue                          # "the blade end": English compounds are head-final
             names = [p for p in cat.parts if p in pm.parts]
+            if not names:
+                # the word another category uses for this place: a hammer's "shaft" is its
+                # handle, a bottle's "lid" its cap (the part's own name only, not its synonyms)
+                word = " ".join(t[pm.start:pm.end])
+                word = L.singular(word) or word
+                names = [cat.same_place[q] for q in pm.parts if q == word and q in cat.same_place][:1]
+                if names:
+                    ctx.notes.append(f"'{pm.surface}' read as the {cat.name}'s {names[0]}")
             if not names:
                 # a known part word this category lacks: a bare part name ("the bottle by its
                 # handle") is NO_PART, no guessing; a synonym or a modified one ("the top" of a
@@ -790,7 +810,11 @@ class EmbeddedParser:
                 names = [part]
             before = t[max(0, pm.start - 2):pm.start]
             twice = (pm.plural or "both" in before or "two" in before) and names[0] in cat.repeated
+            if names[0] in cat.repeated and not twice and self._one_instance(t, pm.start):
+                ctx.one_instance = True
+                ctx.notes.append(f"one {names[0]} asked for")
             found.append((names[0], twice))
+            last_end = pm.end
         for span in self._unresolved_part_phrases(ctx, mentions, target):
             phrase = " ".join(ctx.raw[span[0]:span[1]])
             part = None
@@ -819,6 +843,27 @@ class EmbeddedParser:
             ctx.notes.append(f"more than two parts named; using {out[0]} and {out[1]}")
             out = out[:2]
         return tuple(out)
+
+    @staticmethod
+    def _in_another_clause(t: list[str], after: int, start: int) -> bool:
+        """True when a clause boundary (punctuation or a clause starter) lies between the last
+        part asked for (ending at ``after``) and a part mention at ``start``, and no part
+        preposition introduces the mention after that boundary."""
+        between = t[after:start]
+        cut = [k for k, w in enumerate(between) if w in L.CLAUSE_PUNCT or w in _CLAUSE_STARTERS]
+        if not cut:
+            return False
+        return not any(w in L.PART_PREPS for w in between[cut[-1] + 1:])
+
+    @staticmethod
+    def _one_instance(t: list[str], start: int) -> bool:
+        """A count of one before a part: "one/a single/either handle", "one of its handles"."""
+        j = start - 1
+        while j >= 0 and t[j] in ("the", "its", "their", "his", "her", "of"):
+            if t[j] == "of":                      # "one of (its) handles"
+                return j >= 1 and t[j - 1] in ("one", "either")
+            j -= 1
+        return j >= 0 and t[j] in _ONE_WORDS
 
     def _part_modifiers(self, ctx: _Ctx, pm: Mention, mentions) -> list[int]:
         """Indices of the unknown pre-modifiers of a part mention ("the *sharp* side")."""
@@ -931,6 +976,12 @@ class EmbeddedParser:
             mode = mode_cue
         elif named and len(parts) == 2:
             mode = "dual"
+        elif ctx.one_instance:
+            mode = "single"                             # "the pot by one handle"
+        elif named and all(p in self.vocab.one_hand_parts for p in parts):
+            mode = "single"                             # "the pot by its lid": one hand holds it
+            if cat.large:
+                ctx.notes.append(f"a {parts[0]} is held with one hand")
         else:
             mode = "dual" if cat.large else "single"
         if mode == "single" and len(parts) == 2:

@@ -52,7 +52,9 @@ def test_every_category_and_part(lex, cat, part):
     assert r.status == Status.SUCCESS, r.message
     assert r.object == cat
     assert r.parts[0] == part
-    assert r.mode == ("dual" if VOCAB.categories[cat].large else "single")
+    # a large object goes to both arms, except by a part one hand holds (a pot's lid)
+    one_hand = part in VOCAB.one_hand_parts
+    assert r.mode == ("dual" if VOCAB.categories[cat].large and not one_hand else "single")
     assert r.confidence == pytest.approx(1.0)
     assert r.backend == "embedded"
 
@@ -391,3 +393,35 @@ def test_evaluation_set_is_consistent():
         if i["status"] == "SUCCESS":
             c = VOCAB.categories[i["object"]]
             assert 1 <= len(i["parts"]) <= 2 and all(p in c.parts for p in i["parts"]), i
+
+
+@pytest.mark.parametrize("text,obj,parts,mode", [
+    # a part word another category uses for the same place
+    ("lift the hammer by the shaft", "hammer", ("handle",), "single"),
+    ("hold the flask by its lid", "bottle", ("cap",), "single"),
+    ("take the tea kettle by the cap", "kettle", ("lid",), "single"),
+    # an explicit count of one instance of a repeated part: one arm
+    ("carry the pot by one of the handles", "pot", ("handle",), "single"),
+    ("lift the stockpot by a single handle", "pot", ("handle",), "single"),
+    ("lift the platter by either handle", "tray", ("handle",), "single"),
+    ("lift the pot by both its handles", "pot", ("handle", "handle"), "dual"),
+    # a part one hand holds on a large object; an explicit both-hands cue still wins
+    ("take the casserole by the lid", "pot", ("lid",), "single"),
+    ("lift the pot with both hands by the lid", "pot", ("lid",), "dual"),
+    # a second clause that mentions a part without asking for it
+    ("pick up the mug by its handle, its body is hot", "mug", ("handle",), "single"),
+    ("grab the bottle by the cap as the body is wet", "bottle", ("cap",), "single"),
+    ("grasp the kettle by the handle and the spout", "kettle", ("handle", "spout"), "dual"),
+    ("hold the kettle by the handle, and also by the spout", "kettle", ("handle", "spout"), "dual"),
+])
+def test_parts_in_context(lex, text, obj, parts, mode):
+    r = lex.parse(text)
+    assert r.ok, r.message
+    assert (r.object, r.parts, r.mode) == (obj, parts, mode), r.message
+
+
+def test_same_place_uses_the_part_name_only(lex):
+    """A synonym of a part the category lacks is not re-read as another part ("tip" is one of
+    shaft's words, but a knife's tip is not its handle)."""
+    r = lex.parse("pick up the knife by the tip")
+    assert r.status == Status.NO_PART
