@@ -122,8 +122,8 @@ def grasp_widths(poses: np.ndarray, cloud: np.ndarray, gripper, clearance: float
     if len(poses) == 0:
         return np.zeros(0)
     if len(poses) * len(cloud) > _DENSE_LIMIT:
-        # a large cloud (a dense sample of a true surface): each grasp sees only the points
-        # within the closing region's bounding sphere, the same answer without the (N,P) array
+        # many grasps or a large cloud: each grasp sees only the points within the closing
+        # region's bounding sphere, the same answer without the (N,P) array
         tree = cKDTree(cloud)
         r = float(np.linalg.norm([gripper.max_width / 2, gripper.pad_width / 2 + REGION_MARGIN,
                                   gripper.pad_length / 2]))
@@ -187,7 +187,8 @@ def centre_on_cloud(poses, widths, cloud, gripper, table_z: float | None = None)
     return P, w
 
 
-_DENSE_LIMIT = 2_000_000      # poses x points above which grasp_widths crops per grasp
+_DENSE_LIMIT = 100_000        # poses x points above which grasp_widths crops per grasp (the same
+                              # answer; 256 grasps on a 4000-point cloud: 16 ms against 330 ms)
 REGION_MARGIN = 0.004         # m, the closing region's allowance beyond the pads' width
 
 
