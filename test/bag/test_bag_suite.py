@@ -20,7 +20,7 @@ from grasp_nodes.conversions import pose_to_matrix
 from grasp_nodes.demo import GraphSession
 
 BAGS = ROOT / "bags"
-PLANS = 6
+PLANS = 8
 REFUSALS = 2
 MAX_SUITE_BYTES = 25 * 2**20
 
