@@ -131,13 +131,14 @@ def run_burst(session, requests: int, timeout_s: float, clients: int = 10, instr
         if not cli.wait_for_service(timeout_sec=30.0):
             raise RuntimeError("plan_grasp is not available")
     lock = threading.Lock()
-    answers: list[tuple[int, float]] = []            # (status, latency_s)
+    answers: list[tuple[int, float, float]] = []     # (status, latency_s, answered at: monotonic s)
     all_done = threading.Event()
 
     def answered(fut, t):
         with lock:
             if fut.result() is not None:
-                answers.append((int(fut.result().status), time.monotonic() - t))
+                now = time.monotonic()
+                answers.append((int(fut.result().status), now - t, now))
             if len(answers) == requests:
                 all_done.set()
     t0 = time.monotonic()
@@ -152,10 +153,14 @@ def run_burst(session, requests: int, timeout_s: float, clients: int = 10, instr
     for cli in clis:
         session.node.destroy_client(cli)
     statuses: dict[str, int] = {}
-    for st, _ in got:
+    for st, _, _ in got:
         statuses[Status(st).name] = statuses.get(Status(st).name, 0) + 1
-    over = np.array([lat - timeout_s for _, lat in got]) * 1000.0 if got else np.zeros(1)
-    busy = [lat for st, lat in got if st == Status.BUSY]
+    over = np.array([lat - timeout_s for _, lat, _ in got]) * 1000.0 if got else np.zeros(1)
+    busy = [lat for st, lat, _ in got if st == Status.BUSY]
+    # plans that ended while the burst was still being admitted freed a place in the queue:
+    # admitted = 1 running + max_queued waiting + those (the admission bound during a burst)
+    last_busy = max((at for st, _, at in got if st == Status.BUSY), default=None)
+    freed = 0 if last_busy is None else sum(1 for st, _, at in got if st != Status.BUSY and at < last_busy)
     return {
         "requests": requests, "clients": clients, "timeout_s": timeout_s, "send_s": round(send_s, 3),
         "answered": len(got), "unanswered": requests - len(got), "statuses": statuses,
@@ -164,6 +169,7 @@ def run_burst(session, requests: int, timeout_s: float, clients: int = 10, instr
         "overrun_p99_ms": round(float(np.percentile(over, 99)), 1),
         "overrun_max_ms": round(float(over.max()), 1),
         "busy_latency_max_ms": round(1000.0 * max(busy), 1) if busy else None,
+        "ended_while_admitting": freed,
     }
 
 

@@ -47,7 +47,8 @@ def test_overload_every_request_answered_by_its_deadline(domain_id, tmp_path):
         assert c["unanswered"] == 0 and c["answered"] == c["requests"], c
         assert set(c["statuses"]) <= {"SUCCESS", "TIMEOUT", "BUSY"}, c
         # one running and max_queued waiting; the rest BUSY, long before their deadline (the
-        # executor takes one request per wake: the 150th of a burst is seen about 1 s later)
-        assert c["statuses"].get("BUSY", 0) >= c["requests"] - 1 - max_queued, c
+        # executor takes one request per wake: the 150th of a burst is seen about 1 s later, so
+        # a plan that ends meanwhile frees a place: counted by ended_while_admitting)
+        assert c["statuses"].get("BUSY", 0) >= c["requests"] - 1 - max_queued - c["ended_while_admitting"], c
         assert c["busy_latency_max_ms"] < c["timeout_s"] * 1000.0, c
         assert c["overrun_max_ms"] <= OVERRUN_BOUND_S * 1000.0, c
