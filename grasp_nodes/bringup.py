@@ -93,18 +93,24 @@ class Graph:
     def dead(self) -> dict:
         return {k: p.returncode for k, p in self.procs.items() if p.poll() is not None}
 
+    def _reap(self, p: subprocess.Popen, timeout: float) -> int:
+        """Wait for a process signalled to stop; one that does not exit dumps every thread's
+        stack into its log (the nodes register faulthandler on SIGUSR1) and is killed."""
+        try:
+            return p.wait(max(0.1, timeout))
+        except subprocess.TimeoutExpired:
+            p.send_signal(signal.SIGUSR1)
+            time.sleep(1.0)
+            os.killpg(p.pid, signal.SIGKILL)
+            return p.wait(5)
+
     def stop_one(self, key: str, timeout: float = 10.0) -> int:
         """SIGINT to one process (``namespace/name`` or ``name``), wait, kill it if it stays;
         it leaves the graph. Returns its exit code."""
         p = self.procs.pop(key)
         if p.poll() is None:
             p.send_signal(signal.SIGINT)
-        try:
-            return p.wait(timeout)
-        except subprocess.TimeoutExpired:
-            os.killpg(p.pid, signal.SIGKILL)
-            p.wait(5)
-            return -signal.SIGKILL
+        return self._reap(p, timeout)
 
     def stop(self, timeout: float = 30.0) -> dict:
         """SIGINT to every process, then one shared deadline for all of them to exit (all
@@ -112,19 +118,8 @@ class Graph:
         for p in self.procs.values():
             if p.poll() is None:
                 p.send_signal(signal.SIGINT)
-        codes = {}
         deadline = time.monotonic() + timeout
-        for k, p in self.procs.items():
-            try:
-                codes[k] = p.wait(max(0.1, deadline - time.monotonic()))
-            except subprocess.TimeoutExpired:
-                # a node that does not exit: every thread's stack into its log (the nodes
-                # register faulthandler on SIGUSR1), then kill it
-                p.send_signal(signal.SIGUSR1)
-                time.sleep(1.0)
-                os.killpg(p.pid, signal.SIGKILL)
-                codes[k] = p.wait(5)
-        return codes
+        return {k: self._reap(p, deadline - time.monotonic()) for k, p in self.procs.items()}
 
 
 def main(argv=None) -> int:

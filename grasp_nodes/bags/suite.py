@@ -53,13 +53,13 @@ class BagSpec:
         return self.parts[0]
 
 
-def _task_part(category: str, text: str) -> tuple[str, ...]:
-    # the paper's phrasing names the part, or (keyboard, laptop) leaves the category's default
+def _task_part(category: str, text: str, mode: str) -> tuple[str, ...]:
+    """The parts the parser returns for a paper task: the part the phrasing names, or (keyboard,
+    laptop) the category's default; a repeated part on a dual task once per arm (the pot)."""
     from ..vocabulary import load_vocabulary
-    named = [p for p in load_vocabulary().categories[category].parts if p in text]
-    if category == "pot":
-        return ("handle", "handle")
-    return tuple(named[:1]) or (load_vocabulary().categories[category].default_part,)
+    cat = load_vocabulary().categories[category]
+    parts = tuple(p for p in cat.parts if p in text)[:1] or (cat.default_part,)
+    return parts * 2 if mode == "dual" and parts[0] in cat.repeated else parts
 
 
 def _suite() -> list[BagSpec]:
@@ -74,7 +74,7 @@ def _suite() -> list[BagSpec]:
             "keyboard": dict(expect="refuse"), "laptop": dict(expect="refuse")}
     for mode, tasks in (("single", SINGLE), ("dual", DUAL)):
         for cat, text in tasks.items():
-            out.append(BagSpec(names.get(cat, f"{cat}_handle"), cat, text, mode, _task_part(cat, text),
+            out.append(BagSpec(names.get(cat, f"{cat}_handle"), cat, text, mode, _task_part(cat, text, mode),
                                **kept.get(cat, {})))
     out.append(BagSpec("cluttered_knife", "knife", "grab the knife by its handle", "single", ("handle",),
                        n_objects=(5, 5)))

@@ -59,9 +59,10 @@ def forward_kinematics(cell: CellModel, data, q: np.ndarray, arm: str) -> np.nda
 
 
 def pregrasp_pose(T_base_grasp: np.ndarray, offset_m: float) -> np.ndarray:
-    """The grasp pose backed off by ``offset_m`` along its approach axis (+z of the grasp frame)."""
+    """The grasp pose (4,4), or poses (...,4,4), backed off by ``offset_m`` along the approach
+    axis (+z of the grasp frame)."""
     T = np.array(T_base_grasp, dtype=float)
-    T[:3, 3] = T[:3, 3] - offset_m * T[:3, 2]
+    T[..., :3, 3] = T[..., :3, 3] - offset_m * T[..., :3, 2]
     return T
 
 

@@ -24,6 +24,7 @@ import numpy as np
 import pinocchio as pin
 
 from .cell import ARMS, CellModel, load_cell_model
+from .ik import pregrasp_pose
 
 #: slack on the bound (m): model rounding only; the bound is already an over-estimate
 REACH_SLACK_M = 0.002
@@ -67,9 +68,7 @@ class ReachBound:
         P = np.asarray(T_base_grasp, float).reshape(-1, 4, 4)
         ok = self.margin(arm, P) >= -REACH_SLACK_M
         if pregrasp_offset_m > 0:
-            Q = P.copy()
-            Q[:, :3, 3] -= pregrasp_offset_m * P[:, :3, 2]
-            ok &= self.margin(arm, Q) >= -REACH_SLACK_M
+            ok &= self.margin(arm, pregrasp_pose(P, pregrasp_offset_m)) >= -REACH_SLACK_M
         return ok
 
 
