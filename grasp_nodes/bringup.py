@@ -46,11 +46,13 @@ def executable(name: str) -> str:
 def graph_env_vars() -> dict[str, str]:
     """The environment every node process of the graph gets (bringup and the launch file alike):
     localhost discovery, the Fast DDS profile (16 MiB shared memory: lossless 640x480 images),
-    offline model hubs, unbuffered logs, weights-only checkpoint loading (grasp_nodes.checkpoints)."""
+    offline model hubs, unbuffered logs, weights-only checkpoint loading (grasp_nodes.checkpoints),
+    and two glibc malloc arenas: a multithreaded node (part_grounding's service threads) otherwise
+    grows an arena per thread, and its RSS with them."""
     return {"ROS_AUTOMATIC_DISCOVERY_RANGE": "LOCALHOST",
             "FASTRTPS_DEFAULT_PROFILES_FILE": str(config_dir() / "dds" / "fastdds_localhost.xml"),
             "HF_HUB_OFFLINE": "1", "TRANSFORMERS_OFFLINE": "1", "PYTHONUNBUFFERED": "1",
-            FORCE_VAR: "1"}
+            FORCE_VAR: "1", "MALLOC_ARENA_MAX": "2"}
 
 
 def graph_env(domain_id: int, base: dict | None = None) -> dict:
