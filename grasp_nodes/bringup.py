@@ -114,14 +114,28 @@ class Graph:
             p.send_signal(signal.SIGINT)
         return self._reap(p, timeout)
 
+    # Sources stopped (and waited for) before the rest: a bag player tearing down its DDS writers
+    # while every reader's participant goes at the same moment once hung in Fast DDS'
+    # destroy_publisher until SIGKILL (CI, faulthandler stack in its log); stopped alone, as
+    # switch_bag does a dozen times per suite run, it has always exited.
+    STOP_FIRST = ("bag_player",)
+
     def stop(self, timeout: float = 30.0) -> dict:
         """SIGINT to every process, then one shared deadline for all of them to exit (all
-        tear down at once on two cores; waiting in turn would give the first the least time)."""
+        tear down at once on two cores; waiting in turn would give the first the least time).
+        The STOP_FIRST processes go first, alone, within the same deadline."""
+        deadline = time.monotonic() + timeout
+        first = {k: self.procs[k] for k in self.STOP_FIRST if k in self.procs}
+        for p in first.values():
+            if p.poll() is None:
+                p.send_signal(signal.SIGINT)
+        codes = {k: self._reap(p, min(10.0, deadline - time.monotonic())) for k, p in first.items()}
         for p in self.procs.values():
             if p.poll() is None:
                 p.send_signal(signal.SIGINT)
-        deadline = time.monotonic() + timeout
-        return {k: self._reap(p, deadline - time.monotonic()) for k, p in self.procs.items()}
+        codes.update({k: self._reap(p, deadline - time.monotonic()) for k, p in self.procs.items()
+                      if k not in first})
+        return {k: codes[k] for k in self.procs}
 
 
 def main(argv=None) -> int:

@@ -28,7 +28,8 @@ def test_demo_main_job(bag, domain_id, tmp_path):
     report = json.loads(r.stdout[r.stdout.index("{"):])
     assert report["status"] in Status.__members__ and report["attempts"]
     # clean exits first: a node that did not exit 0 is the likelier cause of a non-zero demo
-    assert all(code == 0 for code in report["exit_codes"].values()), report["exit_codes"]
+    bad = {k: c for k, c in report["exit_codes"].items() if c != 0}
+    assert not bad, {k: (c, (out / "logs" / f"{k.replace('/', '_')}.log").read_text()[-1500:]) for k, c in bad.items()}
     assert r.returncode == (0 if report["status"] == "SUCCESS" else 1), (report["status"], r.stderr[-2000:])
     spec = BY_NAME[bag]
     assert (report["parsed"]["object"], report["parsed"]["parts"], report["mode"]) == (
