@@ -287,6 +287,30 @@ def case_preshape(gripper) -> dict:
     return out
 
 
+def case_table(gripper, v0: float = 0.5) -> dict:
+    """A box on the judge's table, launched along x at v0, slides d = v0^2 / (2 mu_table g)
+    before it stops (the object-table contact takes the table's friction, not the pads')."""
+    import mujoco
+
+    from ..grasping.shapes import box_object
+    from ..physics.mujoco_trial import TrialConfig, build_mjcf
+    cfg = TrialConfig()
+    box = with_mass(box_object((0.10, 0.10, 0.04)), 0.5)
+    m = mujoco.MjModel.from_xml_string(build_mjcf(box, gripper, cfg, n_hands=0))
+    d = mujoco.MjData(m)
+    for _ in range(int(0.2 / m.opt.timestep)):           # settle on the table
+        mujoco.mj_step(m, d)
+    x0 = float(d.qpos[0])
+    d.qvel[0] = v0
+    for _ in range(int(1.0 / m.opt.timestep)):
+        mujoco.mj_step(m, d)
+    pred = v0 ** 2 / (2 * cfg.table_friction * G)
+    sim = float(d.qpos[0]) - x0
+    return {"table_friction": cfg.table_friction, "table_slide_pred_m": round(pred, 4),
+            "table_slide_sim_m": round(sim, 4), "table_slide_ratio": round(sim / pred, 3),
+            "table_slide_rest_speed": round(abs(float(d.qvel[0])), 4)}
+
+
 def case_shake() -> dict:
     from ..physics.mujoco_trial import TrialConfig, shake_peaks
     pk = shake_peaks(TrialConfig())
@@ -303,6 +327,7 @@ def run(quick: bool = False) -> dict:
     out.update(case_vertical(g, quick))
     out.update(case_dual(g, quick))
     out.update(case_preshape(g))
+    out.update(case_table(g))
     return out
 
 

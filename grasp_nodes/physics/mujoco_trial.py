@@ -87,6 +87,7 @@ class TrialConfig:
     pad_solref: tuple[float, float] = (0.004, 1.0)
     pad_solimp: tuple[float, float, float] = (0.95, 0.99, 0.001)
     torsional_friction: float = 0.005
+    table_friction: float = 0.4      # object-table sliding friction (wood 0.25-0.5, laminate 0.2-0.4)
     weld_solref: tuple[float, float] = (0.01, 1.0)
     multiccd: bool = True            # multi-point convex contacts (set explicitly)
     couple_fingers: bool = True      # finger mimic as an equality constraint (False: the old fault)
@@ -100,7 +101,8 @@ class TrialConfig:
 
     def validate(self) -> "TrialConfig":
         for k in ("timestep", "close_speed", "squeeze_time", "lift_height", "lift_time",
-                  "shake_period", "shake_rot_period", "hold_time", "drift_tol", "rot_drift_tol"):
+                  "shake_period", "shake_rot_period", "hold_time", "drift_tol", "rot_drift_tol",
+                  "table_friction"):
             v = getattr(self, k)
             if not (isinstance(v, (int, float)) and math.isfinite(v) and v > 0):
                 raise ValueError(f"TrialConfig.{k} must be a finite number > 0, got {v!r}")
@@ -296,8 +298,9 @@ def _hand_xml(g: GripperModel, cfg: TrialConfig, suffix: str = "") -> tuple[str,
 
 
 def build_mjcf(obj, gripper: GripperModel, cfg: TrialConfig, n_hands: int = 1) -> str:
-    """The MJCF text of the trial scene (see the module docstring) with 1 or 2 hands."""
-    hands = [_hand_xml(gripper, cfg, x) for x in _hand_suffixes(n_hands)]
+    """The MJCF text of the trial scene (see the module docstring) with 1 or 2 hands (0: the
+    object on the table alone, for the validation of the table contact)."""
+    hands = [_hand_xml(gripper, cfg, x) for x in (_hand_suffixes(n_hands) if n_hands != 0 else ())]
     pieces = _valid_pieces(obj)
     mass, com, I = _mass_props(obj)
     mass, I = mass * cfg.mass_scale, I * cfg.mass_scale
@@ -306,8 +309,11 @@ def build_mjcf(obj, gripper: GripperModel, cfg: TrialConfig, n_hands: int = 1) -
     obj_geoms = "\n".join(
         f'      <geom name="obj{i}" type="mesh" mesh="piece{i}" contype="1" conaffinity="3" '
         f'friction="{mu} 0.005 0.0001" group="1"/>' for i in range(len(pieces)))
+    # the table's priority equals the pads': object-table contacts take the table's friction
+    # (MuJoCo takes the larger of two equal-priority geoms' coefficients, which made the
+    # object's pad-side value the table's too), pad-table contacts keep the pads' value
     table = (f'    <geom name="table" type="plane" size="1 1 0.01" contype="1" conaffinity="1" '
-             f'friction="0.8 0.005 0.0001"/>' if cfg.table else "")
+             f'friction="{cfg.table_friction} 0.005 0.0001" priority="1"/>' if cfg.table else "")
     bodies, welds, acts = ("\n".join(h[k] for h in hands) for k in range(3))
     return f"""<mujoco model="lift_shake_trial">
   <compiler angle="radian" inertiafromgeom="false" autolimits="true"/>

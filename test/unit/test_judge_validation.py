@@ -40,6 +40,14 @@ def test_dual_arm_weight_splits(gripper):
     assert r["dual_below_held"] and not r["dual_above_held"], r
 
 
+def test_table_contact_takes_the_table_friction(gripper):
+    # a box launched along the table slides v0^2 / (2 mu_table g): 32 mm at mu 0.4; with the
+    # larger of the two coefficients (the object's 1.0) it would stop after 13 mm
+    r = judge.case_table(gripper)
+    assert r["table_slide_ratio"] == pytest.approx(1.0, abs=0.1), r
+    assert r["table_slide_rest_speed"] < 1e-3, r
+
+
 def test_shake_within_baxter_wrist_limits():
     pk = shake_peaks(TrialConfig())
     assert pk["rot_speed_rad_s"] < 4.0            # URDF wrist velocity limit
