@@ -207,16 +207,28 @@ def main(argv=None) -> int:
     yt = np.concatenate([te[i]["success"] for i in it])
     d_on = train_disc(Xg, yg)
     d_off = train_disc(Xa, ya)
+    cat_t = np.concatenate([[te[i]["category"]] * len(te[i]["success"]) for i in it]) if it else np.zeros(0, str)
     with torch.no_grad():
-        ap_on = average_precision(torch.sigmoid(d_on(Xt)).numpy(), yt)
-        ap_off = average_precision(torch.sigmoid(d_off(Xt)).numpy(), yt)
+        scores = {k: torch.sigmoid(d(Xt)).numpy() for k, d in
+                  (("on_generator", d_on), ("offline", d_off),
+                   *((f"{k}_before", d) for k, d in getattr(model, "discriminators", {}).items()))}
+    ap_on, ap_off = (average_precision(scores[k], yt) for k in ("on_generator", "offline"))
+    # the checkpoint's previous discriminators on the same held-out samples and labels: the
+    # "before" of a retrain (e.g. after the judge changed)
+    before = {f"ap_{k}": average_precision(v, yt) for k, v in scores.items() if k.endswith("_before")}
+    per_category = {c: dict(samples=int((cat_t == c).sum()), success_rate=float(yt[cat_t == c].mean()),
+                            **{f"ap_{k}": average_precision(v[cat_t == c], yt[cat_t == c])
+                               for k, v in scores.items()})
+                    for c in sorted(set(cat_t.tolist()))}
     metrics = dict(
         command="python -m grasp_nodes.diffusion.discriminator " + " ".join(argv if argv is not None else sys.argv[1:]),
         global_threshold=gthr, part_threshold=pthr, heldout_dsm=val_dsm,
         train=dict(generator_samples=int(len(yg)), generator_success=float(yg.mean()) if len(yg) else None,
                    antipodal_samples=int(len(ya)), antipodal_success=float(ya.mean()) if len(ya) else None),
         heldout=dict(samples=int(len(yt)), success_rate=float(yt.mean()) if len(yt) else None,
-                     ap_on_generator=ap_on, ap_offline=ap_off, ap_chance=float(yt.mean()) if len(yt) else None),
+                     ap_on_generator=ap_on, ap_offline=ap_off, ap_chance=float(yt.mean()) if len(yt) else None,
+                     **before),
+        heldout_per_category=per_category,
         wall_s=round(time.perf_counter() - t0, 1))
     state = torch.load(args.ckpt, weights_only=True)
     extra = dict(state.get("extra", {}), global_threshold=gthr, part_threshold=pthr,
@@ -225,6 +237,7 @@ def main(argv=None) -> int:
     out = Path(args.ckpt).parent / "discriminator_metrics.json"
     clean = lambda v: None if isinstance(v, float) and not np.isfinite(v) else v
     metrics["heldout"] = {k: clean(v) for k, v in metrics["heldout"].items()}
+    metrics["heldout_per_category"] = {c: {k: clean(v) for k, v in d.items()} for c, d in per_category.items()}
     out.write_text(json.dumps(metrics, indent=1))
     print(json.dumps(metrics["heldout"]), flush=True)
     return 0
