@@ -237,6 +237,23 @@ def run(quick: bool = False, trials: int | None = None, log=print, categories=No
     return out
 
 
+def rerun_found(scene, mode: str, found: dict, cfg) -> bool:
+    """Whether the grasp (pair) an :func:`oracle_scene` result holds (``grasp`` / ``width`` or
+    ``grasp_a`` / ``grasp_b`` / ``widths``) succeeds on the scene's target in the judge with
+    ``cfg``, at the scene's trial seed; False when the result holds none."""
+    from ..physics.mujoco_trial import run_dual_trial, run_trial
+    g = _ctx()["gripper"]
+    obj = scene.objects[0]
+    sim_seed = int(scene.seed) % 100000
+    if mode == "single" and "grasp" in found:
+        return bool(run_trial(obj, np.array(found["grasp"]), g, seed=sim_seed, cfg=cfg,
+                              width=found.get("width")).success)
+    if mode == "dual" and "grasp_a" in found:
+        return bool(run_dual_trial(obj, np.array(found["grasp_a"]), np.array(found["grasp_b"]), g,
+                                   seed=sim_seed, cfg=cfg, widths=found.get("widths")).success)
+    return False
+
+
 def sensitivity(found: dict, configs: dict | None = None, log=print) -> dict:
     """Rerun the oracle's found grasps (``run(..., keep_found=True)["found"]``) under each
     world variation of :func:`grasp_nodes.physics.mujoco_trial.sensitivity_configs` (or
@@ -244,8 +261,7 @@ def sensitivity(found: dict, configs: dict | None = None, log=print) -> dict:
     ``{task: {variation: fraction of the task's scenes whose found grasp (pair) still
     succeeds}}``: a lower bound of the oracle ceiling under that variation (a fresh search
     may find other grasps that hold)."""
-    from ..physics.mujoco_trial import run_dual_trial, run_trial, sensitivity_configs
-    g = _ctx()["gripper"]
+    from ..physics.mujoco_trial import sensitivity_configs
     configs = configs or sensitivity_configs()
     out: dict = {}
     for task, rows in found.items():
@@ -253,18 +269,8 @@ def sensitivity(found: dict, configs: dict | None = None, log=print) -> dict:
         res = {name: [] for name in configs}
         for i, f in enumerate(rows):
             scene = paper_scene(c, i)
-            obj = scene.objects[0]
-            sim_seed = int(scene.seed) % 100000
             for name, (cfg, _) in configs.items():
-                if mode == "single" and "grasp" in f:
-                    ok = run_trial(obj, np.array(f["grasp"]), g, seed=sim_seed, cfg=cfg,
-                                   width=f.get("width")).success
-                elif mode == "dual" and "grasp_a" in f:
-                    ok = run_dual_trial(obj, np.array(f["grasp_a"]), np.array(f["grasp_b"]), g,
-                                        seed=sim_seed, cfg=cfg, widths=f.get("widths")).success
-                else:
-                    ok = False
-                res[name].append(bool(ok))
+                res[name].append(rerun_found(scene, mode, f, cfg))
         out[task] = {k: round(float(np.mean(v)), 3) if v else None for k, v in res.items()}
         if log:
             log(f"sensitivity {task}: {out[task]}")

@@ -245,11 +245,8 @@ def _execute(scene, grasps, part_name) -> tuple[bool, bool, str]:
     from ..grasping.mesh import mesh_from_object
     from ..physics.mujoco_trial import run_dual_trial, run_trial
     g = _CTX["gripper"]
-    obj = scene.objects[0]
+    obj, P, W = _in_object_frame(scene, grasps)
     mesh = mesh_from_object(obj)
-    Tinv = np.linalg.inv(scene.poses[0])
-    P = np.stack([Tinv @ T for T, _ in grasps])
-    W = np.clip([w for _, w in grasps], g.min_width, g.max_width)
     col, _ = check_collision_batch(g, P, W, object_bvh(mesh), table_z=0.0, with_distance=False)
     cfr = not col.any()
     if len(P) == 2:
@@ -259,10 +256,40 @@ def _execute(scene, grasps, part_name) -> tuple[bool, bool, str]:
         hit = part_name in obj.part_names and all(part_hit(c, obj.part_names.index(part_name)) for c in contacts)
     else:             # the whole object: both fingers of every gripper on it
         hit = all(c.both for c in contacts)
-    seed = int(scene.seed) % 100000
-    r = (run_trial(obj, P[0], g, seed=seed, width=W[0]) if len(P) == 1
-         else run_dual_trial(obj, P[0], P[1], g, seed=seed, widths=W))
-    return bool(cfr), bool(hit), r.reason
+    return bool(cfr), bool(hit), _sim_reason(scene, P, W)
+
+
+def _in_object_frame(scene, grasps):
+    """(target object, object-frame poses (N,4,4), openings clipped to the stroke) of base-frame
+    (pose, width) grasps."""
+    g = _CTX["gripper"]
+    Tinv = np.linalg.inv(scene.poses[0])
+    P = np.stack([Tinv @ T for T, _ in grasps])
+    return scene.objects[0], P, np.clip([w for _, w in grasps], g.min_width, g.max_width)
+
+
+def _sim_reason(scene, P, W, cfg=None) -> str:
+    """The judge's outcome of object-frame grasp(s) P with openings W, at the scene's trial seed."""
+    from ..physics.mujoco_trial import run_dual_trial, run_trial
+    g = _CTX["gripper"]
+    obj, seed = scene.objects[0], int(scene.seed) % 100000
+    r = (run_trial(obj, P[0], g, seed=seed, width=W[0], cfg=cfg) if len(P) == 1
+         else run_dual_trial(obj, P[0], P[1], g, seed=seed, widths=W, cfg=cfg))
+    return r.reason
+
+
+def world_variations() -> dict:
+    """The sensitivity table's worlds that differ from the nominal one (``grip_high`` and
+    ``mu_1.0`` are the nominal gripper's values and are left out), keyed for flat result
+    names: ``grip_low``, ``mu_0.6``, ``mass_minus30pct``, ``mass_plus30pct``."""
+    from ..physics.mujoco_trial import sensitivity_configs
+    g = _CTX["gripper"]
+    out = {}
+    for name, (cfg, _) in sensitivity_configs().items():
+        eff = (cfg.grip_force or g.grip_force, cfg.friction or g.friction, cfg.mass_scale)
+        if eff != (g.grip_force, g.friction, 1.0):
+            out[name.replace("%", "pct").replace("+", "plus").replace("-", "minus")] = cfg
+    return out
 
 
 def _method_planner(m: str, base, memo: dict, scene, frame, seed: int):
@@ -321,6 +348,12 @@ def _trial(task) -> dict:
             o.success = o.lifted and o.part_hit
             o.stage = "ok" if o.success else ("off_part" if o.lifted else f"sim:{reason}")
         out[m] = o.__dict__
+        if m == "ours":      # the same plan in the sensitivity table's worlds
+            ok = res.ok and o.part_hit
+            if ok:
+                _, P, W = _in_object_frame(scene, [(g.pose, g.width) for g in res.grasps])
+            out["ours_worlds"] = {k: bool(ok and _sim_reason(scene, P, W, cfg) == "ok")
+                                  for k, cfg in world_variations().items()}
     if len(task) <= 3 or task[4]:
         out["oracle"] = _oracle(scene, mode, category, text)
     return out
@@ -330,11 +363,14 @@ def _oracle(scene, mode: str, category: str, text: str) -> dict:
     """The oracle on this trial's scene (``bench.oracle``: ground-truth mesh and part labels,
     exhaustive sampling, IK, the same judge), on the part the bench's instruction asks for (the
     part of the success rule; the category's default part when the instruction names none)."""
-    from .oracle import default_part, oracle_scene
+    from .oracle import default_part, oracle_scene, rerun_found
     parsed = _CTX["stages"].parser.parse(text)
     part = (parsed.parts[0] if parsed.ok and parsed.parts else None) or default_part(category)
     r = oracle_scene(scene, mode, part)
-    return {"success": bool(r["success"]), "part": part, "reason": r["reason"], "wall_s": r["wall_s"]}
+    # the found grasp (pair) in the sensitivity table's worlds: a lower bound of the ceiling there
+    worlds = {k: bool(r["success"]) and rerun_found(scene, mode, r, cfg) for k, cfg in world_variations().items()}
+    return {"success": bool(r["success"]), "part": part, "reason": r["reason"], "wall_s": r["wall_s"],
+            "worlds": worlds}
 
 
 # ------------------------------------------------------------------------- the run
@@ -408,6 +444,18 @@ def summarise(trials: list[dict], single_methods=None, dual_methods=None) -> dic
             for m in methods:
                 o = out[f"oracle_{mode}"]
                 out[f"{mode}_gsr_ratio_to_oracle_{m}"] = round(out[f"{mode}_gsr_{m}"] / o, 3) if o else None
+        if rows and all("ours_worlds" in t for t in rows) and "ours" in methods:
+            for k in rows[0]["ours_worlds"]:
+                out[f"{mode}_gsr_ours_world_{k}"] = round(float(np.mean([t["ours_worlds"][k] for t in rows])), 3)
+                for c in per_obj:
+                    per_obj[c]["ours"][f"gsr_world_{k}"] = round(float(np.mean(
+                        [t["ours_worlds"][k] for t in rows if t["category"] == c])), 3)
+        if rows and all("worlds" in t.get("oracle", {}) for t in rows):
+            for k in rows[0]["oracle"]["worlds"]:
+                out[f"oracle_{mode}_world_{k}"] = round(float(np.mean([t["oracle"]["worlds"][k] for t in rows])), 3)
+                for c in per_obj:
+                    per_obj[c].setdefault("oracle", {})[f"success_world_{k}"] = round(float(np.mean(
+                        [t["oracle"]["worlds"][k] for t in rows if t["category"] == c])), 3)
         out[f"{mode}_per_object"] = per_obj
         out[f"{mode}_parse_correct"] = round(float(np.mean([t["parsed_object"] == t["category"] for t in rows])), 3)
     out["goal_single_gsr"], out["goal_dual_gsr"], out["goal_cfr"] = 0.90, 0.85, 0.97

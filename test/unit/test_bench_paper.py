@@ -67,3 +67,27 @@ def test_summary_reports_the_oracle_ceiling_and_each_methods_ratio_to_it():
     assert s["single_gsr_ratio_to_oracle_ours"] == round(s["single_gsr_ours"] / s["oracle_single"], 3)
     assert s["single_per_object"]["mug"]["ours"]["ratio_to_oracle"] == 1.0
     assert "oracle_dual" not in s
+
+
+def test_world_variations_leave_out_the_nominal_duplicates(monkeypatch):
+    from grasp_nodes.bench import paper
+    from grasp_nodes.gripper import load_gripper
+    monkeypatch.setitem(paper._CTX, "gripper", load_gripper("baxter_electric"))
+    w = paper.world_variations()
+    # 20 N and mu 1.0 are the nominal gripper: grip_high and mu_1.0 would repeat the nominal run
+    assert set(w) == {"grip_low", "mu_0.6", "mass_minus30pct", "mass_plus30pct"}
+    assert w["grip_low"].grip_force == 6.0 and w["mass_plus30pct"].mass_scale == 1.3
+
+
+def test_summary_reports_ours_and_the_oracle_in_each_world():
+    rows = [_row("single", "mug", {}), _row("single", "mug", {}), _row("single", "knife", {"ours": "ik"})]
+    for r, (ours, orc) in zip(rows, ((True, True), (False, True), (False, False))):
+        r["ours_worlds"] = {"grip_low": ours, "mu_0.6": True and r["ours"]["success"]}
+        r["oracle"] = {"success": True, "part": "handle", "reason": "ok", "wall_s": 1.0,
+                       "worlds": {"grip_low": orc, "mu_0.6": True}}
+    s = summarise(rows)
+    assert s["single_gsr_ours_world_grip_low"] == round(1 / 3, 3)
+    assert s["single_gsr_ours_world_mu_0.6"] == round(2 / 3, 3)
+    assert s["oracle_single_world_grip_low"] == round(2 / 3, 3) and s["oracle_single_world_mu_0.6"] == 1.0
+    assert s["single_per_object"]["mug"]["ours"]["gsr_world_grip_low"] == 0.5
+    assert s["single_per_object"]["knife"]["oracle"]["success_world_grip_low"] == 0.0
