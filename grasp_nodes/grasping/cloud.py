@@ -17,6 +17,9 @@ in the frame of the cloud; lengths in metres. numpy/scipy only (no torch, no ROS
 """
 from __future__ import annotations
 
+import hashlib
+import threading
+from collections import OrderedDict
 from dataclasses import dataclass
 from itertools import chain
 
@@ -95,11 +98,36 @@ def part_on_object(obj: np.ndarray, part: np.ndarray, tol: float = 0.01):
     return d, j
 
 
+_INDEX_CACHE: OrderedDict = OrderedDict()
+_INDEX_CACHE_SIZE = 4
+_INDEX_LOCK = threading.Lock()
+
+
+def cloud_index(cloud: np.ndarray) -> tuple[cKDTree, float]:
+    """(KD-tree, median nearest-neighbour spacing in m) of a cloud, memoised by its content:
+    one plan asks for the same object cloud's index in generation, centring, the screen and pair
+    selection, and one build (about 30 ms for 40k points) serves them all. The key is a digest
+    of the points (a changed cloud is a new entry); the last few clouds are kept."""
+    pts = np.asarray(cloud, float).reshape(-1, 3)
+    key = hashlib.blake2b(np.ascontiguousarray(pts).tobytes(), digest_size=16).digest() + bytes(str(pts.shape), "ascii")
+    with _INDEX_LOCK:
+        hit = _INDEX_CACHE.get(key)
+        if hit is not None:
+            _INDEX_CACHE.move_to_end(key)
+            return hit
+    pts = pts.copy()                 # the tree holds its own points, whatever the caller does later
+    tree = cKDTree(pts)
+    spacing = float(np.median(tree.query(pts, k=2)[0][:, 1])) if len(pts) >= 2 else 0.0
+    with _INDEX_LOCK:
+        _INDEX_CACHE[key] = (tree, spacing)
+        while len(_INDEX_CACHE) > _INDEX_CACHE_SIZE:
+            _INDEX_CACHE.popitem(last=False)
+    return tree, spacing
+
+
 def median_spacing(cloud: np.ndarray) -> float:
     """Median distance from each point to its nearest neighbour, m (0 for fewer than 2)."""
-    if len(cloud) < 2:
-        return 0.0
-    return float(np.median(cKDTree(cloud).query(cloud, k=2)[0][:, 1]))
+    return cloud_index(cloud)[1]
 
 
 def _closing_region(poses, cloud, gripper, margin=None):
@@ -124,7 +152,7 @@ def grasp_widths(poses: np.ndarray, cloud: np.ndarray, gripper, clearance: float
     if len(poses) * len(cloud) > _DENSE_LIMIT:
         # many grasps or a large cloud: each grasp sees only the points within the closing
         # region's bounding sphere, the same answer without the (N,P) array
-        tree = cKDTree(cloud)
+        tree = cloud_index(cloud)[0]
         r = float(np.linalg.norm([gripper.max_width / 2, gripper.pad_width / 2 + REGION_MARGIN,
                                   gripper.pad_length / 2]))
         near = tree.query_ball_point(poses[:, :3, 3], r)
@@ -171,10 +199,11 @@ def centre_on_cloud(poses, widths, cloud, gripper, table_z: float | None = None)
     if len(P) == 0 or len(cloud) == 0:
         return P, w
     shift = np.zeros(len(P))
+    tree = cloud_index(cloud)[0]
     for i, T in enumerate(P):
-        Q, idx = _pad_slab(cloud, gripper, T, w[i])
+        Q, idx = _pad_slab(cloud, gripper, T, w[i], tree)
         if len(idx):
-            shift[i] = 0.5 * (Q[idx, 0].min() + Q[idx, 0].max())
+            shift[i] = 0.5 * (Q[:, 0].min() + Q[:, 0].max())
     move = (np.abs(shift) >= CENTRE_MIN_SHIFT) & (np.abs(shift) <= CENTRE_MAX_SHIFT)
     if not move.any():
         return P, w
@@ -224,30 +253,37 @@ class CloudContacts:
     normals: np.ndarray        # (k,3), into the object
 
 
-def _pad_slab(cloud: np.ndarray, gripper: GripperModel, T: np.ndarray, width: float):
-    """(P, idx): the cloud in the grasp frame (N,3) and the indices of its points between the
-    pads opened to ``width`` (inside the pads' width and length)."""
-    Tinv = np.linalg.inv(T)
-    P = cloud @ Tinv[:3, :3].T + Tinv[:3, 3]
+def _pad_slab(cloud: np.ndarray, gripper: GripperModel, T: np.ndarray, width: float, tree: cKDTree | None = None):
+    """(Q, idx): the indices (ascending) of the cloud's points between the pads opened to
+    ``width`` (inside the pads' width and length) and those points in the grasp frame (len(idx),3).
+    With ``tree`` (the cloud's KD-tree) only the points within the slab's bounding sphere are
+    transformed; the answer is the same."""
     hy, hz = gripper.pad_width / 2, gripper.pad_length / 2
+    if tree is not None:
+        cand = np.sort(np.asarray(tree.query_ball_point(T[:3, 3], float(np.linalg.norm([width / 2, hy, hz]))
+                                                        + 1e-9), int))
+    else:
+        cand = np.arange(len(cloud))
+    Tinv = np.linalg.inv(T)
+    P = cloud[cand] @ Tinv[:3, :3].T + Tinv[:3, 3]
     slab = (np.abs(P[:, 1]) < hy) & (np.abs(P[:, 2]) < hz) & (np.abs(P[:, 0]) < width / 2)
-    return P, np.flatnonzero(slab)
+    return P[slab], cand[slab]
 
 
 def cloud_contacts(cloud: np.ndarray, tree: cKDTree, gripper: GripperModel, T: np.ndarray, width: float,
                    k_normal: int = 16) -> CloudContacts:
     """Where each finger meets the cloud when closing from ``width``: the outermost points in
     the pad's slab, the one nearest the pad centre; normals by local PCA."""
-    P, idx = _pad_slab(cloud, gripper, T, width)
+    S, idx = _pad_slab(cloud, gripper, T, width, tree)
     pts, nrm = [], []
     if len(idx) >= 2:
         for sign in (1.0, -1.0):
             # the pad meets the outermost points first; of those (within 2 mm of the extreme),
             # the one nearest the pad centre: an arbitrary point of a flat face can be an edge
             # point whose PCA normal mixes two faces
-            x = sign * P[idx, 0]
-            near = idx[x >= x.max() - 2e-3]
-            j = near[np.argmin(P[near, 1] ** 2 + P[near, 2] ** 2)]
+            x = sign * S[:, 0]
+            sel = x >= x.max() - 2e-3
+            j = idx[sel][np.argmin(S[sel, 1] ** 2 + S[sel, 2] ** 2)]
             p = cloud[j]
             _, nb = tree.query(p, k=min(k_normal, len(cloud)))
             Q = cloud[np.atleast_1d(nb)] - cloud[np.atleast_1d(nb)].mean(0)
@@ -267,18 +303,19 @@ class PadPatches:
 
 
 def pad_patches(cloud: np.ndarray, gripper: GripperModel, T: np.ndarray, width: float,
-                depth: float = 3e-3) -> PadPatches:
+                depth: float = 3e-3, tree: cKDTree | None = None) -> PadPatches:
     """Where each pad presses when closing from ``width``: the cloud points in the pad's slab
     within ``depth`` of the outermost one (a pad is compliant), reduced to the patch's extreme
     points along the pad's width and length (the corners that bound the couples the patch can
-    resist); normals are the pad's pushing direction. Empty for a pad that meets nothing."""
-    P, idx = _pad_slab(cloud, gripper, T, width)
+    resist); normals are the pad's pushing direction. Empty for a pad that meets nothing.
+    ``tree``: the cloud's KD-tree, to crop the cloud (same answer)."""
+    S, idx = _pad_slab(cloud, gripper, T, width, tree)
     pts, nrm, pad = [], [], []
     if len(idx) >= 2:
         for k, sign in enumerate((1.0, -1.0)):
-            x = sign * P[idx, 0]
-            near = idx[x >= x.max() - depth]
-            Q = P[near]
+            x = sign * S[:, 0]
+            sel = x >= x.max() - depth
+            near, Q = idx[sel], S[sel]
             corners = np.unique([near[np.argmin(Q[:, 1])], near[np.argmax(Q[:, 1])],
                                  near[np.argmin(Q[:, 2])], near[np.argmax(Q[:, 2])]])
             pts.append(cloud[corners])
@@ -393,5 +430,6 @@ def cloud_collision_free(poses, widths, cloud, gripper: GripperModel, table_z: f
         return np.zeros(0, bool)
     pts = np.asarray(cloud, float).reshape(-1, 3)
     w = np.broadcast_to(np.asarray(widths, float), (len(T),)).copy()
-    layout = gripper_box_layout(gripper, 0.5 * median_spacing(pts) if margin is None else float(margin))
-    return gripper_boxes_free(T, w, pts, cKDTree(pts), layout, gripper, table_z)
+    tree, spacing = cloud_index(pts)
+    layout = gripper_box_layout(gripper, 0.5 * spacing if margin is None else float(margin))
+    return gripper_boxes_free(T, w, pts, tree, layout, gripper, table_z)

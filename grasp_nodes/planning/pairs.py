@@ -18,9 +18,8 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
-from scipy.spatial import cKDTree
 
-from ..grasping.cloud import (PAD_TORSION, cloud_collision_free, cloud_contacts, cloud_epsilon, estimate_com,
+from ..grasping.cloud import (PAD_TORSION, cloud_collision_free, cloud_index, cloud_contacts, cloud_epsilon, estimate_com,
                               pad_patches, wrench_frame)
 from ..grasping.collision import gripper_gripper_collision
 from ..grasping.quality import FC_EPS, load_factor
@@ -84,15 +83,17 @@ class PairResult:
     ranked: tuple = ()                    # (left, right) of every valid pair found, best first (up to max_results)
 
 
-def pair_load_factor(cloud, gripper: GripperModel, *grasps, com=None, mass_kg: float = 1.0, friction: float = 0.8) -> float:
+def pair_load_factor(cloud, gripper: GripperModel, *grasps, com=None, mass_kg: float = 1.0, friction: float = 0.8,
+                     tree=None) -> float:
     """:func:`grasp_nodes.grasping.quality.load_factor` of grasps ``(T, width), ...`` closing on
     the cloud: each pad's contact patch (:func:`grasp_nodes.grasping.cloud.pad_patches`) shares
     the gripper's force limit, the weight ``mass_kg`` acts at ``com`` (default: estimated from
     the cloud)."""
     com = estimate_com(cloud) if com is None else com
+    tree = cloud_index(cloud)[0] if tree is None else tree
     pts, nrm, grp = [], [], []
     for k, (T, w) in enumerate(grasps):
-        pp = pad_patches(cloud, gripper, T, float(w))
+        pp = pad_patches(cloud, gripper, T, float(w), tree=tree)
         pts.append(pp.points)
         nrm.append(pp.normals)
         grp.append(2 * k + pp.pad)
@@ -143,7 +144,7 @@ def select_pair(left: Candidates, right: Candidates, cloud: np.ndarray, gripper:
         fr = cloud_collision_free(right.poses[ri], right.widths[ri], cloud, gripper)  # openings
         rej_obj = int((~fl).sum() + (~fr).sum())
         li, ri = li[fl], ri[fr]
-    tree = cKDTree(cloud)
+    tree = cloud_index(cloud)[0]
     frame = wrench_frame(cloud)
     con_l = {i: cloud_contacts(cloud, tree, gripper, left.poses[i], left.widths[i]) for i in li}
     con_r = {j: cloud_contacts(cloud, tree, gripper, right.poses[j], right.widths[j]) for j in ri}
@@ -177,7 +178,7 @@ def select_pair(left: Candidates, right: Candidates, cloud: np.ndarray, gripper:
         load = float("nan")
         if cfg.object_mass_kg > 0:
             load = pair_load_factor(cloud, gripper, (left.poses[i], left.widths[i]), (right.poses[j], right.widths[j]),
-                                    com=com, mass_kg=cfg.object_mass_kg, friction=cfg.friction)
+                                    com=com, mass_kg=cfg.object_mass_kg, friction=cfg.friction, tree=tree)
             if load < cfg.min_load_factor:
                 rej_load += 1
                 continue

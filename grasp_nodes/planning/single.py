@@ -19,9 +19,8 @@ screen's effect is measured by `grasp-nodes bench paper` (methods ``ours`` and
 from __future__ import annotations
 
 import numpy as np
-from scipy.spatial import cKDTree
 
-from ..grasping.cloud import cloud_collision_free, cloud_contacts, cloud_epsilon, wrench_frame
+from ..grasping.cloud import cloud_collision_free, cloud_contacts, cloud_epsilon, cloud_index, estimate_com, wrench_frame
 from ..grasping.quality import FC_EPS
 from ..gripper import GripperModel
 from .pairs import pair_load_factor, reachable_order
@@ -40,7 +39,7 @@ def screen_tiers(poses, widths, cloud, gripper: GripperModel, table_z: float | N
     w = np.broadcast_to(np.asarray(widths, float), (len(P),))
     free = cloud_collision_free(P, w, cloud, gripper, table_z)     # at each grasp's opening
     tiers = np.where(free, 1, 2).astype(np.int8)
-    tree = cKDTree(cloud)
+    tree = cloud_index(cloud)[0]
     frame = wrench_frame(cloud)
     for i in np.flatnonzero(free):
         c = cloud_contacts(cloud, tree, gripper, P[i], float(w[i]))
@@ -64,9 +63,11 @@ def screen_order(poses, widths, cloud, gripper: GripperModel, table_z: float | N
         return base
     w = np.broadcast_to(np.asarray(widths, float), (len(P),))
     carry = np.zeros(len(P))
+    cloud = np.asarray(cloud, float)
+    com, tree = estimate_com(cloud), cloud_index(cloud)[0]        # once for every candidate
     for i in np.flatnonzero(tiers < 2):
-        carry[i] = min(pair_load_factor(cloud, gripper, (P[i], w[i]), mass_kg=mass_kg, friction=friction)
-                       / min_load_factor, 1.0)
+        carry[i] = min(pair_load_factor(cloud, gripper, (P[i], w[i]), com=com, mass_kg=mass_kg, friction=friction,
+                                        tree=tree) / min_load_factor, 1.0)
     rank = np.empty(len(P), int)
     rank[base] = np.arange(len(P))
     # tier first, then the carried fraction (in steps of 0.1: near-equal loads keep the rank)

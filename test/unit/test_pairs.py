@@ -121,3 +121,26 @@ def test_weight_check_rejects_pairs_that_let_the_object_tip(gripper):
     assert spread.right == 1 and spread.load_factor >= 1.5 and spread.rejected_load == 0
     unchecked = select_pair(left, right, cloud, gripper)
     assert np.isnan(unchecked.load_factor)
+
+
+def test_cloud_index_is_memoised_by_content_and_crops_the_pad_slab_exactly(gripper):
+    from grasp_nodes.grasping import cloud as C
+    pts = box_cloud(ext=(0.06, 0.04, 0.10), n=6000)
+    tree, spacing = C.cloud_index(pts)
+    assert C.cloud_index(pts.copy())[0] is tree                      # same points: one build
+    moved = pts + [0.001, 0, 0]
+    assert C.cloud_index(moved)[0] is not tree                       # other points: its own
+    from scipy.spatial import cKDTree
+    assert spacing == pytest.approx(float(np.median(cKDTree(pts).query(pts, k=2)[0][:, 1])))
+    rng, hits = np.random.default_rng(0), 0
+    for _ in range(20):
+        x, y, z = rng.uniform(-0.02, 0.02, 3)
+        T = top_grasp(y, z=0.08 + z, x=x)
+        a = rng.uniform(0, np.pi)                                    # a yaw about the approach
+        T[:3, :3] = T[:3, :3] @ np.array([[np.cos(a), -np.sin(a), 0], [np.sin(a), np.cos(a), 0], [0, 0, 1]])
+        w = rng.uniform(0.01, gripper.max_width)
+        Sa, ia = C._pad_slab(pts, gripper, T, w)
+        Sb, ib = C._pad_slab(pts, gripper, T, w, tree)
+        assert np.array_equal(ia, ib) and np.allclose(Sa, Sb)
+        hits += len(ia) > 0
+    assert hits >= 10                                                # the slabs held points
