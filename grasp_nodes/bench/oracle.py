@@ -91,30 +91,17 @@ N_ROTATIONS, AXIS_CONE = 6, 0.35
 DUAL_REACHABLE = 48
 
 
-#: Load capacities of one 20 N, mu = 1 pinch measured by ``bench judge`` (docs/judge.md
-#: "Validation"): the torque about the closing axis that pad friction carries (spin), and the
-#: couple about an axis across it that the two pads' pressure carries. Both scale with F mu.
-SPIN_CAPACITY_NM, COUPLE_CAPACITY_NM, CAPACITY_AT_FMU = 0.9, 1.2, 20.0
-
-
 def load_ratio(obj, P, gripper, share: float = 1.0, cfg=None) -> np.ndarray:
     """Physics-aware ordering key of grasps ``P`` (N,4,4, object frame, object upright):
-    the gravity torque of ``share`` of the object's weight about each grasp centre, split into
-    the part about the closing axis (against the pads' spin capacity) and the rest (against the
-    jaws' couple), as one ellipsoidal load ratio (< 1: predicted to hold statically). A long
-    handle's grasps near the COM and with a vertical closing axis come first."""
-    P = np.asarray(P, float).reshape(-1, 4, 4)
+    :func:`grasp_nodes.grasping.quality.pinch_load_ratio` of ``share`` of the object's true
+    weight at its true COM, with the grip force, friction and mass scale of the judge's ``cfg``
+    (< 1: predicted to hold statically). A long handle's grasps near the COM and with a vertical
+    closing axis come first."""
+    from ..grasping.quality import pinch_load_ratio
     F = gripper.grip_force if cfg is None or cfg.grip_force is None else cfg.grip_force
     mu = gripper.friction if cfg is None or cfg.friction is None else cfg.friction
     ms = 1.0 if cfg is None else cfg.mass_scale
-    k = F * mu / CAPACITY_AT_FMU
-    w = np.array([0.0, 0.0, -9.81 * obj.mass * ms * share])
-    r = np.asarray(obj.com, float)[None, :] - P[:, :3, 3]
-    tau = np.cross(r, w[None, :])
-    xc = P[:, :3, 0]
-    t_par = np.abs(np.sum(tau * xc, axis=1))
-    t_perp = np.linalg.norm(tau - np.sum(tau * xc, axis=1, keepdims=True) * xc, axis=1)
-    return np.hypot(t_par / (SPIN_CAPACITY_NM * k), t_perp / (COUPLE_CAPACITY_NM * k))
+    return pinch_load_ratio(P, obj.com, 9.81 * obj.mass * ms * share, F, mu)
 
 
 def oracle_scene(scene, mode: str, part_name: str, budget: int = 2048, max_ik: int = 256,

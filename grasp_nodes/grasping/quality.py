@@ -24,7 +24,8 @@ from scipy.spatial import ConvexHull, QhullError
 from .contacts import Contact, GraspContacts
 
 __all__ = ["friction_cone_edges", "contact_wrenches", "epsilon_quality", "force_closure",
-           "GraspQuality", "grasp_quality", "dual_grasp_quality", "contacts_to_arrays", "load_factor"]
+           "GraspQuality", "grasp_quality", "dual_grasp_quality", "contacts_to_arrays", "load_factor",
+           "pinch_load_ratio", "SPIN_CAPACITY_NM", "COUPLE_CAPACITY_NM", "CAPACITY_AT_FMU"]
 
 FC_EPS = 1e-6   # epsilon below this counts as no force closure (numerical zero)
 
@@ -176,3 +177,29 @@ def load_factor(points, normals, mu: float, com, weight_n: float, max_normal_for
     res = linprog(c, A_ub=A_ub, b_ub=np.full(len(A_ub), float(max_normal_force)), A_eq=A_eq, b_eq=np.zeros(6),
                   bounds=[(0, None)] * (n_gen + 1), method="highs")
     return float(res.x[-1]) if res.status == 0 else 0.0
+
+
+#: Load capacities of one parallel-jaw pinch at F mu = 20 N (the Baxter electric gripper's 20 N
+#: per finger, mu = 1), both scaling with F mu: the torque about the closing axis that the pads'
+#: friction carries (spin; the contact model predicts 0.885 N m for the pad contacts of a held
+#: bar) and the couple about an axis across it that the two pads' pressure carries (virtual
+#: work: F (L + mu t) = 1.12 N m for the 42 mm pads on a 15 mm bar). `bench judge` measures
+#: 0.914 and 1.205 N m in the physics judge (docs/judge.md, "Validation").
+SPIN_CAPACITY_NM, COUPLE_CAPACITY_NM, CAPACITY_AT_FMU = 0.9, 1.2, 20.0
+
+
+def pinch_load_ratio(poses, com, weight_n: float, grip_force: float, friction: float) -> np.ndarray:
+    """(N,) how much of what a pinch can carry the weight's torque asks, per grasp ``poses``
+    (N,4,4; closing axis = grasp x; the frame's z is up): the gravity torque of ``weight_n``
+    acting at ``com`` about each grasp centre, split into the part about the closing axis
+    (against the pads' spin capacity) and the rest (against the jaws' couple), combined as one
+    ellipsoidal ratio. Below 1 the pinch is predicted to hold the torque statically; a long
+    handle's grasps near the COM, with a vertical closing axis, score lowest."""
+    P = np.asarray(poses, float).reshape(-1, 4, 4)
+    k = float(grip_force) * float(friction) / CAPACITY_AT_FMU
+    w = np.array([0.0, 0.0, -float(weight_n)])
+    tau = np.cross(np.asarray(com, float)[None, :] - P[:, :3, 3], w[None, :])
+    xc = P[:, :3, 0]
+    t_par = np.abs(np.sum(tau * xc, axis=1))
+    t_perp = np.linalg.norm(tau - np.sum(tau * xc, axis=1, keepdims=True) * xc, axis=1)
+    return np.hypot(t_par / (SPIN_CAPACITY_NM * k), t_perp / (COUPLE_CAPACITY_NM * k))

@@ -60,7 +60,7 @@ from ..parsing.result import ParseResult, Region
 from ..status import GraspNodesError, Status
 from ..vocabulary import Vocabulary, load_vocabulary
 from .pairs import Candidates, reachable_order
-from .single import screen_order
+from .single import WEIGHT_MODELS, screen_order
 
 ARMS = ("left", "right")
 
@@ -79,6 +79,8 @@ class PlannerConfig:
     collision_margin_m: float = 0.01  # gripper-gripper clearance asked of the pair selection
     weight_check: bool = True         # the grasp(s) must carry the category's weight prior: dual
                                       # pairs that cannot are rejected, single-arm ones tried last
+    weight_model: str = "torque"      # single arm: how the screen orders by weight (planning.single
+                                      # WEIGHT_MODELS: "torque" = the pinch's torque capacities, "lp")
     table_z: float = -0.18            # table top, base z (the single-arm screen's floor)
     max_frame_age_s: float = 1.0      # ground only on a frame that arrived at most this long ago
                                       # (0 = any age); a stale or missing camera is NO_DATA
@@ -100,6 +102,8 @@ class PlannerConfig:
             raise ValueError("seed must be in [0, 2^31) and generate_retries in 0..10")
         if not 0 <= self.collision_margin_m < 0.5 or not np.isfinite(self.table_z):
             raise ValueError("collision_margin_m must be in [0, 0.5) m and table_z finite")
+        if self.weight_model not in WEIGHT_MODELS:
+            raise ValueError(f"weight_model must be one of {WEIGHT_MODELS}, got {self.weight_model!r}")
         if not 0 <= self.max_frame_age_s <= 3600:
             raise ValueError(f"max_frame_age_s must be in [0, 3600] s, got {self.max_frame_age_s}")
         return self
@@ -399,7 +403,7 @@ class Planner:
                 mass = self._mass_prior(parsed.object) if self.cfg.weight_check else 0.0
                 cands = cands.take(self._stage(res, "screen", "generate", dl, lambda: screen_order(
                     cands.poses, cands.widths, grounded.object_points, self.gripper, self.cfg.table_z,
-                    mass_kg=mass)))
+                    mass_kg=mass, weight_model=self.cfg.weight_model)))
             for i in range(min(len(cands), self.cfg.max_ik_attempts)):
                 sol = self._stage(res, "ik", "ik", dl, lambda: self.stages.solve_ik(
                     [(arm, cands.poses[i])], self.cfg.pregrasp_offset_m, dl))[0]

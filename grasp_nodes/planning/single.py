@@ -21,9 +21,9 @@ from __future__ import annotations
 import numpy as np
 
 from ..grasping.cloud import cloud_collision_free, cloud_contacts, cloud_epsilon, cloud_index, estimate_com, wrench_frame
-from ..grasping.quality import FC_EPS
+from ..grasping.quality import FC_EPS, pinch_load_ratio
 from ..gripper import GripperModel
-from .pairs import pair_load_factor, reachable_order
+from .pairs import GRAVITY, pair_load_factor, reachable_order
 
 __all__ = ["screen_tiers", "screen_order"]
 
@@ -48,27 +48,42 @@ def screen_tiers(poses, widths, cloud, gripper: GripperModel, table_z: float | N
     return tiers
 
 
+#: How the single-arm screen orders candidates by weight (PlannerConfig.weight_model):
+#: "torque" -- the weight's torque about the pinch against the pinch's spin and couple
+#: capacities (grasping.quality.pinch_load_ratio), lowest first; "lp" -- the load factor of the
+#: pads' contact patches on the cloud (a linear program), most carried first.
+WEIGHT_MODELS = ("torque", "lp")
+
+
 def screen_order(poses, widths, cloud, gripper: GripperModel, table_z: float | None = None, friction: float = 0.8,
-                 mass_kg: float = 0.0, min_load_factor: float = 1.5) -> np.ndarray:
+                 mass_kg: float = 0.0, min_load_factor: float = 1.5, weight_model: str = "torque") -> np.ndarray:
     """The order in which the planner tries single-arm candidates: by :func:`screen_tiers`,
-    then (``mass_kg`` > 0: physics-aware) by how much of the required load the grasp carries,
-    ``min(load_factor / min_load_factor, 1)`` (the weight ``mass_kg`` at the cloud's estimated
-    COM against the pads' contact patches: a long handle pinched far from the COM, or across
-    the axis that must resist the weight's torque, carries less), then reachable-first in the
-    generator's order (:func:`grasp_nodes.planning.pairs.reachable_order`)."""
+    then (``mass_kg`` > 0: physics-aware) by how well the grasp carries the weight ``mass_kg``
+    at the cloud's estimated COM (``weight_model``, :data:`WEIGHT_MODELS`; in steps of 0.1 so
+    near-equal loads keep their rank; a long handle pinched far from the COM, or across the axis
+    that must resist the weight's torque, comes later), then reachable-first in the generator's
+    order (:func:`grasp_nodes.planning.pairs.reachable_order`)."""
+    if weight_model not in WEIGHT_MODELS:
+        raise ValueError(f"weight_model must be one of {WEIGHT_MODELS}, got {weight_model!r}")
     P = np.asarray(poses, float).reshape(-1, 4, 4)
     tiers = screen_tiers(P, widths, cloud, gripper, table_z, friction)
     base = reachable_order(P, tiers)
     if not mass_kg > 0:
         return base
     w = np.broadcast_to(np.asarray(widths, float), (len(P),))
-    carry = np.zeros(len(P))
     cloud = np.asarray(cloud, float)
-    com, tree = estimate_com(cloud), cloud_index(cloud)[0]        # once for every candidate
-    for i in np.flatnonzero(tiers < 2):
-        carry[i] = min(pair_load_factor(cloud, gripper, (P[i], w[i]), com=com, mass_kg=mass_kg, friction=friction,
-                                        tree=tree) / min_load_factor, 1.0)
+    com = estimate_com(cloud)
+    if weight_model == "torque":
+        # the ratio of what the weight's torque asks to what the pinch carries: lower is better
+        cost = pinch_load_ratio(P, com, mass_kg * GRAVITY, gripper.grip_force, gripper.friction)
+    else:
+        carry = np.zeros(len(P))
+        tree = cloud_index(cloud)[0]                  # once for every candidate
+        for i in np.flatnonzero(tiers < 2):
+            carry[i] = min(pair_load_factor(cloud, gripper, (P[i], w[i]), com=com, mass_kg=mass_kg,
+                                            friction=friction, tree=tree) / min_load_factor, 1.0)
+        cost = -carry
     rank = np.empty(len(P), int)
     rank[base] = np.arange(len(P))
-    # tier first, then the carried fraction (in steps of 0.1: near-equal loads keep the rank)
-    return np.lexsort((rank, -np.floor(carry * 10 + 1e-9), tiers))
+    # tier first, then the weight (in steps of 0.1: near-equal loads keep the rank)
+    return np.lexsort((rank, np.floor(cost * 10 + 1e-9), tiers))

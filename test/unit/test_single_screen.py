@@ -65,5 +65,27 @@ def test_screen_order_prefers_grasps_that_carry_the_weight():
     far, mid = top_grasp(0.12, z=0.03), top_grasp(0.0, z=0.03)
     poses, widths = np.stack([far, mid]), np.full(2, 0.04)
     assert screen_order(poses, widths, bar, G).tolist() == [0, 1]
-    assert screen_order(poses, widths, bar, G, mass_kg=1.0).tolist() == [1, 0]
-    assert screen_order(poses, widths, bar, G, mass_kg=0.05).tolist() == [0, 1]     # both carry a light bar
+    for model in ("torque", "lp"):
+        assert screen_order(poses, widths, bar, G, mass_kg=1.0, weight_model=model).tolist() == [1, 0]
+        # both carry a light bar: the generator's order stays
+        assert screen_order(poses, widths, bar, G, mass_kg=0.05, weight_model=model).tolist() == [0, 1]
+    with pytest.raises(ValueError, match="weight_model"):
+        screen_order(poses, widths, bar, G, mass_kg=1.0, weight_model="guess")
+
+
+def test_torque_order_puts_a_vertical_pinch_near_the_com_first():
+    """Along a 30 cm bar lying flat (COM at its middle), a top-down pinch (horizontal closing
+    axis) 6 cm from the middle asks the pads' spin for the weight's torque; a side pinch with a
+    vertical closing axis at the same place asks the jaws' couple, which carries more; one 12 cm
+    away asks twice as much. The torque model orders them vertical-near, horizontal-near, far."""
+    from grasp_nodes.grasping.quality import pinch_load_ratio
+    from grasp_nodes.planning.single import screen_order
+    bar = box_cloud(ext=(0.03, 0.30, 0.04), n=8000)
+    near, far = top_grasp(0.06, z=0.03), top_grasp(0.12, z=0.03)
+    side = near.copy()
+    side[:3, :3] = np.column_stack([[0, 0, 1], [0, 1, 0], [-1, 0, 0]])      # closing axis up, approach -x
+    P = np.stack([far, near, side])
+    r = pinch_load_ratio(P, [0, 0, 0.02], 1.0 * 9.81, G.grip_force, G.friction)
+    assert r[2] < r[1] < r[0] and r[0] == pytest.approx(2 * r[1], rel=1e-6)
+    # within one tier (both top-down pinches), the one nearer the COM first
+    assert screen_order(P[:2], np.full(2, 0.04), bar, G, mass_kg=1.0, weight_model="torque").tolist() == [1, 0]
