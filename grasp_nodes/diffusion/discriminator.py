@@ -141,6 +141,9 @@ def train_disc(X, y, steps=None, seed=0):
     return d.eval()
 
 
+CALIBRATION_SEEDS = 3      # training seeds per category whose analytic positives set the thresholds
+
+
 def calibrate_thresholds(model, records, q=0.9):
     """90th percentile energies of analytic positives on full and on part clouds."""
     eg, ep = [], []
@@ -192,7 +195,10 @@ def main(argv=None) -> int:
     torch.set_num_threads(args.threads)
     t0 = time.perf_counter()
     model = load_generator(args.ckpt)
-    gthr, pthr = calibrate_thresholds(model, load_records(seeds=TRAIN_SEEDS)[:40])
+    # the same instances whatever the cache holds: seeds 0-2 of every category (built if missing);
+    # "the first 40 cached records" (until session 7) were categories-first, so a full cache
+    # calibrated on 4 categories and a sparse one on all 14
+    gthr, pthr = calibrate_thresholds(model, load_records(seeds=TRAIN_SEEDS[:CALIBRATION_SEEDS], build=True))
     val_dsm = heldout_dsm(model, [r for r in load_records(seeds=HELDOUT_SEEDS) if len(r.poses) >= 4])
     print(f"held-out DSM loss {val_dsm:.3f} (6.0 = a zero score)", flush=True)
     print(f"thresholds: global {gthr:.3f} part {pthr:.3f}", flush=True)
