@@ -515,3 +515,46 @@ def run(quick: bool = False, workers: int | None = None, trials: int | None = No
         figs.mkdir(parents=True, exist_ok=True)
         out["plots"] = [os.path.relpath(f, project_root()) for f in plot(out, figs / "paper")]
     return out
+
+
+def markdown_tables(summary: dict) -> str:
+    """The per-object tables of a `bench paper` summary as Markdown (docs/paper_benchmark.md):
+    GSR / CFR / part hit (ratio to the oracle) per method, the stage counts, and the sensitivity
+    worlds of ours and the oracle."""
+    lines = []
+    for mode, methods in (("single", SINGLE_METHODS), ("dual", DUAL_METHODS)):
+        per = summary.get(f"{mode}_per_object")
+        if not per:
+            continue
+        methods = [m for m in methods if f"{mode}_gsr_{m}" in summary]
+        lines += [f"{mode} ({summary[f'{mode}_trials']} trials): GSR / CFR / part hit (ratio of GSR to the oracle)", "",
+                  "| object | oracle | " + " | ".join(methods) + " |", "|---" * (len(methods) + 2) + "|"]
+
+        def cell(d):
+            r = d.get("ratio_to_oracle")
+            return f"{d['gsr']:.2f} / {d['cfr']:.2f} / {d['part_hit']:.2f}" + (f" ({r:.2f})" if r is not None else "")
+        for c, row in per.items():
+            o = summary.get(f"oracle_{mode}_{c}")
+            lines.append(f"| {c} | {'' if o is None else f'{o:.2f}'} | " + " | ".join(cell(row[m]) for m in methods) + " |")
+        o = summary.get(f"oracle_{mode}")
+        mean = []
+        for m in methods:
+            r = summary.get(f"{mode}_gsr_ratio_to_oracle_{m}")
+            mean.append(f"**{summary[f'{mode}_gsr_{m}']:.3f}** / {summary[f'{mode}_cfr_{m}']:.3f} / "
+                        f"{summary[f'{mode}_part_hit_{m}']:.3f}" + (f" ({r:.2f})" if r is not None else ""))
+        lines += [f"| mean | {'' if o is None else f'{o:.3f}'} | " + " | ".join(mean) + " |", ""]
+        lines += [f"- {m}: stages {summary[f'{mode}_stages_{m}']}, plan median {summary[f'{mode}_plan_median_s_{m}']} s"
+                  for m in methods] + [""]
+        worlds = sorted({k.split("_world_", 1)[1] for k in summary if k.startswith(f"{mode}_gsr_ours_world_")})
+        if worlds:
+            lines += [f"{mode}: GSR of ours' plans and the oracle's found grasps rerun in each world", "",
+                      "| object | nominal ours / oracle | " + " | ".join(worlds) + " |", "|---" * (len(worlds) + 2) + "|"]
+            for c, row in per.items():
+                orc = row.get("oracle", {})
+                lines.append(f"| {c} | {row['ours']['gsr']:.2f} / {summary.get(f'oracle_{mode}_{c}', float('nan')):.2f} | "
+                             + " | ".join(f"{row['ours'].get(f'gsr_world_{w}', float('nan')):.2f} / "
+                                          f"{orc.get(f'success_world_{w}', float('nan')):.2f}" for w in worlds) + " |")
+            lines += [f"| mean | {summary[f'{mode}_gsr_ours']:.3f} / {summary.get(f'oracle_{mode}', float('nan')):.3f} | "
+                      + " | ".join(f"{summary[f'{mode}_gsr_ours_world_{w}']:.3f} / "
+                                   f"{summary.get(f'oracle_{mode}_world_{w}', float('nan')):.3f}" for w in worlds) + " |", ""]
+    return "\n".join(lines)

@@ -91,3 +91,15 @@ def test_summary_reports_ours_and_the_oracle_in_each_world():
     assert s["oracle_single_world_grip_low"] == round(2 / 3, 3) and s["oracle_single_world_mu_0.6"] == 1.0
     assert s["single_per_object"]["mug"]["ours"]["gsr_world_grip_low"] == 0.5
     assert s["single_per_object"]["knife"]["oracle"]["success_world_grip_low"] == 0.0
+
+
+def test_markdown_tables_show_every_method_and_world():
+    from grasp_nodes.bench.paper import markdown_tables
+    rows = [_row("single", "mug", {}), _row("single", "knife", {"ours": "ik"}), _row("dual", "basin", {})]
+    for r in rows:
+        r["ours_worlds"] = {"grip_low": r["ours"]["success"]}
+        r["oracle"] = {"success": True, "part": "handle", "reason": "ok", "wall_s": 1.0, "worlds": {"grip_low": False}}
+    md = markdown_tables(summarise(rows))
+    assert "| mug | 1.00 | 1.00 / 1.00 / 1.00 (1.00) |" in md
+    assert all(m in md for m in SINGLE_METHODS + DUAL_METHODS)
+    assert "| knife | 0.00 / 1.00 | 0.00 / 0.00 |" in md and "grip_low" in md
