@@ -58,7 +58,8 @@ import numpy as np
 
 from .tasks import DUAL, SEED_BASE, SINGLE, paper_scene, scene_seed
 
-SINGLE_METHODS = ("ours", "ours_noscreen", "ours_noweight", "ours_lpweight", "ours_tight", "ours_noreach", "ours_nocentre", "ours_gt",
+SINGLE_METHODS = ("ours", "ours_noscreen", "ours_noweight", "ours_lpweight", "ours_footcom", "ours_fcfirst",
+                  "ours_tight", "ours_noreach", "ours_nocentre", "ours_gt",
                   "unconstrained", "antipodal")
 DUAL_METHODS = ("ours", "ours_noweight", "ours_tight", "ours_noreach", "ours_nocentre", "ours_nopairretry", "ours_gt",
                 "fps_knn")
@@ -316,6 +317,10 @@ def _method_planner(m: str, base, memo: dict, scene, frame, seed: int):
         planner = planner.with_config(weight_check=False)
     if m == "ours_lpweight":     # single: the weight order by the contact patches' load factor (LP)
         planner = planner.with_config(weight_model="lp")
+    if m == "ours_footcom":      # single: the weight at the cloud's footprint centroid (no part prior)
+        planner = planner.with_config(part_com=False)
+    if m == "ours_fcfirst":      # single: force-closed-on-the-cloud candidates first (sessions 2-6)
+        planner = planner.with_config(fc_first=True)
     kw = {"ours_gt": dict(ground=_gt_ground(scene, frame)),
           "unconstrained": dict(mode="unconstrained"),
           "antipodal": dict(generate=_antipodal_generator(scene.table_height)),

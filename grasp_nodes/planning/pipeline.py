@@ -60,6 +60,7 @@ from ..parsing.result import ParseResult, Region
 from ..status import GraspNodesError, Status
 from ..vocabulary import Vocabulary, load_vocabulary
 from .pairs import Candidates, reachable_order
+from .com_prior import load_com_priors, part_com
 from .single import WEIGHT_MODELS, screen_order
 
 ARMS = ("left", "right")
@@ -81,6 +82,10 @@ class PlannerConfig:
                                       # pairs that cannot are rejected, single-arm ones tried last
     weight_model: str = "torque"      # single arm: how the screen orders by weight (planning.single
                                       # WEIGHT_MODELS: "torque" = the pinch's torque capacities, "lp")
+    part_com: bool = True             # single arm: the weight's point from the requested part's share
+                                      # of the category's COM (planning.com_prior), where one is fitted
+    fc_first: bool = False            # single arm: force-closed-on-the-cloud candidates before the
+                                      # other collision-free ones (the screen of sessions 2-6)
     table_z: float = -0.18            # table top, base z (the single-arm screen's floor)
     max_frame_age_s: float = 1.0      # ground only on a frame that arrived at most this long ago
                                       # (0 = any age); a stale or missing camera is NO_DATA
@@ -401,9 +406,10 @@ class Planner:
                 continue
             if self.cfg.screen_single and len(grounded.object_points) >= 10:
                 mass = self._mass_prior(parsed.object) if self.cfg.weight_check else 0.0
+                com = self._com_prior(parsed, grounded) if mass > 0 else None
                 cands = cands.take(self._stage(res, "screen", "generate", dl, lambda: screen_order(
                     cands.poses, cands.widths, grounded.object_points, self.gripper, self.cfg.table_z,
-                    mass_kg=mass, weight_model=self.cfg.weight_model)))
+                    mass_kg=mass, weight_model=self.cfg.weight_model, com=com, fc_first=self.cfg.fc_first)))
             for i in range(min(len(cands), self.cfg.max_ik_attempts)):
                 sol = self._stage(res, "ik", "ik", dl, lambda: self.stages.solve_ik(
                     [(arm, cands.poses[i])], self.cfg.pregrasp_offset_m, dl))[0]
@@ -414,6 +420,15 @@ class Planner:
                 arm_last = _StageError("ik", GraspNodesError(Status.NO_IK, f"ik: {arm} arm: {_why(sol)}"))
             last = _chain(last, arm_last)
         raise last or _StageError("generate", GraspNodesError(Status.NO_GRASP, "no candidates"))
+
+    def _com_prior(self, parsed: ParseResult, grounded: Grounded):
+        """The weight's point for the single-arm order: from the requested part's fitted share of
+        the category's COM (planning.com_prior) when there is one (``part_com``), else None (the
+        screen's footprint estimate)."""
+        if not self.cfg.part_com or not parsed.parts or not len(grounded.region_points[0]):
+            return None
+        share = load_com_priors().get(parsed.object, {}).get(parsed.parts[0])
+        return None if share is None else part_com(grounded.object_points, grounded.region_points[0], share)
 
     def _mass_prior(self, category: str) -> float:
         """The weight the pair must carry: the upper end of the category's real mass range

@@ -56,23 +56,30 @@ WEIGHT_MODELS = ("torque", "lp")
 
 
 def screen_order(poses, widths, cloud, gripper: GripperModel, table_z: float | None = None, friction: float = 0.8,
-                 mass_kg: float = 0.0, min_load_factor: float = 1.5, weight_model: str = "torque") -> np.ndarray:
-    """The order in which the planner tries single-arm candidates: by :func:`screen_tiers`,
-    then (``mass_kg`` > 0: physics-aware) by how well the grasp carries the weight ``mass_kg``
+                 mass_kg: float = 0.0, min_load_factor: float = 1.5, weight_model: str = "torque",
+                 com=None, fc_first: bool = False) -> np.ndarray:
+    """The order in which the planner tries single-arm candidates: collision-free on the cloud
+    first (:func:`screen_tiers` 0 and 1; with ``fc_first`` the force-closed tier 0 before tier
+    1, the order of sessions 2-6), then (``mass_kg`` > 0: physics-aware) by how well the grasp carries the weight ``mass_kg``
     at the cloud's estimated COM (``weight_model``, :data:`WEIGHT_MODELS`; in steps of 0.1 so
     near-equal loads keep their rank; a long handle pinched far from the COM, or across the axis
     that must resist the weight's torque, comes later), then reachable-first in the generator's
-    order (:func:`grasp_nodes.planning.pairs.reachable_order`)."""
+    order (:func:`grasp_nodes.planning.pairs.reachable_order`). ``com``: the weight's point
+    (default: the cloud's footprint estimate, :func:`grasp_nodes.grasping.cloud.estimate_com`)."""
     if weight_model not in WEIGHT_MODELS:
         raise ValueError(f"weight_model must be one of {WEIGHT_MODELS}, got {weight_model!r}")
     P = np.asarray(poses, float).reshape(-1, 4, 4)
     tiers = screen_tiers(P, widths, cloud, gripper, table_z, friction)
+    if not fc_first:
+        # two-contact force closure on a one-sided cloud does not say whether a pinch carries the
+        # weight: on development hammer scenes it put a handle pinch near the light end first
+        tiers = np.where(tiers == 2, 1, 0).astype(np.int8)
     base = reachable_order(P, tiers)
     if not mass_kg > 0:
         return base
     w = np.broadcast_to(np.asarray(widths, float), (len(P),))
     cloud = np.asarray(cloud, float)
-    com = estimate_com(cloud)
+    com = estimate_com(cloud) if com is None else np.asarray(com, float).reshape(3)
     if weight_model == "torque":
         # the ratio of what the weight's torque asks to what the pinch carries: lower is better
         cost = pinch_load_ratio(P, com, mass_kg * GRAVITY, gripper.grip_force, gripper.friction)
