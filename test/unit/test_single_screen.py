@@ -89,3 +89,15 @@ def test_torque_order_puts_a_vertical_pinch_near_the_com_first():
     assert r[2] < r[1] < r[0] and r[0] == pytest.approx(2 * r[1], rel=1e-6)
     # within one tier (both top-down pinches), the one nearer the COM first
     assert screen_order(P[:2], np.full(2, 0.04), bar, G, mass_kg=1.0, weight_model="torque").tolist() == [1, 0]
+
+
+def test_force_closure_promotes_only_with_fc_first():
+    """Tier 0 (force-closed on the cloud) and tier 1 (collision-free) are one tier unless
+    ``fc_first``; a colliding candidate (tier 2) goes last either way."""
+    from grasp_nodes.planning.single import screen_order
+    good, sunk = top_grasp(0.0, z=0.18), top_grasp(0.05, z=0.08)
+    air = top_grasp(0.0, z=0.40)                                  # free, touches nothing: tier 1
+    P, w = np.stack([sunk, air, good]), np.full(3, 0.04)
+    assert screen_tiers(P, w, BOX, G).tolist() == [2, 1, 0]
+    assert screen_order(P, w, BOX, G, fc_first=True).tolist() == [2, 1, 0]
+    assert screen_order(P, w, BOX, G).tolist() == [1, 2, 0]      # the generator's order among 0 and 1
