@@ -121,13 +121,6 @@ def _ground_truth_clouds(frame, scene, regions):
 
 
 # ------------------------------------------------------------------------- the methods as stages
-def _digest(a) -> bytes:
-    """A content key of an array (a generation memo keyed on id() could meet a freed array's id)."""
-    import hashlib
-    a = np.ascontiguousarray(a)
-    return hashlib.blake2b(a.tobytes(), digest_size=16).digest() + bytes(str(a.shape), "ascii")
-
-
 class _MethodStages:
     """The shipped in-process stages (``planning.local.LocalStages``) with what a method
     changes: its grounding (ground truth, FPS+KNN regions), its generator (unconstrained
@@ -165,8 +158,9 @@ class _MethodStages:
 
     def generate(self, arm, grounded, region, seed, num_samples, num_returned, deadline):
         # the generator does not depend on the arm: one generation per cloud and seed
-        key = ("generate", self._generate.__name__ if self._generate else self.mode, _digest(grounded.object_points),
-               _digest(grounded.region_points[region]), seed, num_samples, num_returned)
+        from ..grasping.cloud import content_key
+        key = ("generate", self._generate.__name__ if self._generate else self.mode, content_key(grounded.object_points),
+               content_key(grounded.region_points[region]), seed, num_samples, num_returned)
         if self._generate:
             return self._cached(key, lambda: self._generate(grounded, region, seed, num_returned))
         return self._cached(key, lambda: self.base.generate(arm, grounded, region, seed, num_samples, num_returned,

@@ -103,13 +103,20 @@ _INDEX_CACHE_SIZE = 4
 _INDEX_LOCK = threading.Lock()
 
 
+def content_key(a) -> bytes:
+    """A key of an array's content (digest of its bytes, and its shape): what a memo keys on
+    instead of id(), which a freed array's successor can reuse."""
+    a = np.ascontiguousarray(a)
+    return hashlib.blake2b(a.tobytes(), digest_size=16).digest() + bytes(str(a.shape), "ascii")
+
+
 def cloud_index(cloud: np.ndarray) -> tuple[cKDTree, float]:
     """(KD-tree, median nearest-neighbour spacing in m) of a cloud, memoised by its content:
     one plan asks for the same object cloud's index in generation, centring, the screen and pair
     selection, and one build (about 30 ms for 40k points) serves them all. The key is a digest
     of the points (a changed cloud is a new entry); the last few clouds are kept."""
     pts = np.asarray(cloud, float).reshape(-1, 3)
-    key = hashlib.blake2b(np.ascontiguousarray(pts).tobytes(), digest_size=16).digest() + bytes(str(pts.shape), "ascii")
+    key = content_key(pts)
     with _INDEX_LOCK:
         hit = _INDEX_CACHE.get(key)
         if hit is not None:

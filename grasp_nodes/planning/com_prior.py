@@ -27,7 +27,7 @@ import yaml
 
 from ..paths import config_dir
 
-__all__ = ["fit_share", "fit_priors", "load_com_priors", "part_com"]
+__all__ = ["fit_share", "fit_priors", "load_com_priors", "mixed_com", "part_com"]
 
 TRAIN_SEEDS = tuple(range(8))
 #: Where the mixed estimate is no better than the footprint centroid it is not written: the
@@ -72,7 +72,7 @@ def fit_priors(categories=None, seeds=TRAIN_SEEDS, samples: int = 20000) -> dict
             s = float(np.nanmedian(shares))
             if not np.isfinite(s):
                 continue
-            err_mix = np.mean([np.linalg.norm(part_com(p, p[on], s)[:2] - c[:2]) for p, on, c in rows])
+            err_mix = np.mean([np.linalg.norm(mixed_com(p, on, s)[:2] - c[:2]) for p, on, c in rows])
             err_foot = np.mean([np.linalg.norm(p[:, :2].mean(0) - c[:2]) for p, on, c in rows])
             if err_foot - err_mix >= MIN_GAIN_M:
                 out.setdefault(cat, {})[name] = {"share": round(float(s), 4), "error_mm": round(float(1000 * err_mix), 1),
@@ -80,19 +80,27 @@ def fit_priors(categories=None, seeds=TRAIN_SEEDS, samples: int = 20000) -> dict
     return out
 
 
+def mixed_com(cloud: np.ndarray, on_part: np.ndarray, share: float) -> np.ndarray:
+    """(3,) the footprint estimate (:func:`grasp_nodes.grasping.cloud.estimate_com`) with its
+    table-plane point replaced by ``share * centroid(part) + (1 - share) * centroid(rest)``;
+    the footprint estimate itself when the cloud is all part or has none."""
+    from ..grasping.cloud import estimate_com
+    c = np.asarray(cloud, float)
+    com = estimate_com(c)
+    if on_part.any() and not on_part.all():
+        com[:2] = share * c[on_part, :2].mean(0) + (1.0 - share) * c[~on_part, :2].mean(0)
+    return com
+
+
 def part_com(cloud: np.ndarray, part_points: np.ndarray, share: float, tol: float = 1e-3) -> np.ndarray:
     """(3,) COM of a cloud from the centroids of its part and of the rest (``share`` of the
-    part, see the module docstring); z at half the cloud's height, as the footprint estimate.
-    A cloud point is the part's when a part point lies within ``tol``."""
+    part, see the module docstring; :func:`mixed_com`). A cloud point is the part's when a part
+    point lies within ``tol``."""
     from scipy.spatial import cKDTree
     c = np.asarray(cloud, float)
     p = np.asarray(part_points, float).reshape(-1, 3)
     on = np.isfinite(cKDTree(p).query(c, distance_upper_bound=tol)[0]) if len(p) else np.zeros(len(c), bool)
-    if on.all() or not on.any():
-        xy = c[:, :2].mean(0)
-    else:
-        xy = share * c[on, :2].mean(0) + (1.0 - share) * c[~on, :2].mean(0)
-    return np.array([*xy, 0.5 * (c[:, 2].min() + c[:, 2].max())])
+    return mixed_com(c, on, share)
 
 
 @lru_cache(maxsize=4)

@@ -77,13 +77,15 @@ def screen_order(poses, widths, cloud, gripper: GripperModel, table_z: float | N
     base = reachable_order(P, tiers)
     if not mass_kg > 0:
         return base
-    w = np.broadcast_to(np.asarray(widths, float), (len(P),))
     cloud = np.asarray(cloud, float)
     com = estimate_com(cloud) if com is None else np.asarray(com, float).reshape(3)
     if weight_model == "torque":
         # the ratio of what the weight's torque asks to what the pinch carries: lower is better
         cost = pinch_load_ratio(P, com, mass_kg * GRAVITY, gripper.grip_force, gripper.friction)
     else:
+        # (bucketed below as floor(-carry * 10): a tenth's edge falls in the lower bucket, where
+        # sessions 4-6 bucketed -floor(carry * 10); the `lp` figures in bench paper are this order)
+        w = np.broadcast_to(np.asarray(widths, float), (len(P),))
         carry = np.zeros(len(P))
         tree = cloud_index(cloud)[0]                  # once for every candidate
         for i in np.flatnonzero(tiers < 2):
