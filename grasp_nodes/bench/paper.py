@@ -15,6 +15,8 @@ lifting and shaking the object together (``physics.mujoco_trial.DualTrialModel``
 Parse and grounding run once per trial and every method gets the same scene, parse and grounding:
 
 * ``ours``: part-guided diffusion on the grounded part (dual: the two grounded regions);
+* ``ours_nosink`` (single): the same candidates, not sunk along their approach towards the
+  middle of the part between the pads (``sink`` off, ``grasping.cloud.sink_on_cloud``);
 * ``ours_nocomplete``: the same candidates, the checks on the cloud as seen (``complete_body``
   off: no revolved-body completion, ``grasping.completion``);
 * ``ours_roll`` (single): the candidates and their roll variants about the bar they hold
@@ -66,13 +68,14 @@ import numpy as np
 
 from .tasks import DUAL, SEED_BASE, SINGLE, paper_scene, scene_seed
 
-SINGLE_METHODS = ("ours", "ours_nocomplete", "ours_roll", "ours_gt", "unconstrained", "antipodal")
-DUAL_METHODS = ("ours", "ours_nocomplete", "ours_gt", "fps_knn")
+SINGLE_METHODS = ("ours", "ours_nosink", "ours_gt", "unconstrained", "antipodal")
+DUAL_METHODS = ("ours", "ours_gt", "fps_knn")
 #: The earlier levers' ablations (sessions 4-7), run by `grasp-nodes bench ablations` on the
 #: same scenes and trial code (docs/paper_benchmark.md keeps their last `bench paper` figures).
 SINGLE_ABLATIONS = ("ours_noscreen", "ours_noweight", "ours_lpweight", "ours_footcom", "ours_fcfirst",
-                    "ours_tight", "ours_noreach", "ours_nocentre")
-DUAL_ABLATIONS = ("ours_noweight", "ours_tight", "ours_noreach", "ours_nocentre", "ours_nopairretry")
+                    "ours_tight", "ours_noreach", "ours_nocentre", "ours_nocomplete", "ours_roll")
+DUAL_ABLATIONS = ("ours_noweight", "ours_tight", "ours_noreach", "ours_nocentre", "ours_nopairretry",
+                  "ours_nocomplete")
 #: External baselines (grasp_nodes.baselines), run where `make baselines` installed them.
 BASELINES = ("cgn", "gpg")
 
@@ -352,6 +355,8 @@ def _method_planner(m: str, base, memo: dict, scene, frame, seed: int):
         planner = planner.with_config(complete_body=False)
     if m == "ours_rollcomplete":
         planner = planner.with_config(roll_variants=True, complete_body=True)
+    if m == "ours_nosink":       # single: the candidates not sunk along their approach (grasping.cloud.sink_on_cloud)
+        planner = planner.with_config(sink=False)
     if m == "ours_fcfirst":      # single: force-closed-on-the-cloud candidates first (sessions 2-6)
         planner = planner.with_config(fc_first=True)
     if m in BASELINES and not _baseline(m).available():

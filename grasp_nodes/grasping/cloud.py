@@ -223,6 +223,79 @@ def centre_on_cloud(poses, widths, cloud, gripper, table_z: float | None = None)
     return P, w
 
 
+SINK_MAX = 0.012               # m, the most a grasp is moved along its approach axis by sinking
+SINK_STEP = 0.002             # m, the sink's steps (each one checked free on the way down)
+
+
+def sink_targets(poses, widths, cloud, gripper, max_sink: float = SINK_MAX) -> np.ndarray:
+    """(N,) how far each grasp would have to move along its approach axis (grasp +z) to put its
+    pad centre at the middle, along the approach, of the observed points between its pads (the
+    pads' width and length, reaching ``max_sink`` deeper), clipped to [0, ``max_sink``]."""
+    P = np.asarray(poses, float).reshape(-1, 4, 4)
+    w = np.broadcast_to(np.asarray(widths, float), (len(P),))
+    out = np.zeros(len(P))
+    if len(P) == 0 or len(cloud) == 0:
+        return out
+    tree = cloud_index(cloud)[0]
+    hy, hz = gripper.pad_width / 2, gripper.pad_length / 2
+    for i, T in enumerate(P):
+        # the region between the pads, reaching max_sink beyond their far edge
+        centre = T[:3, 3] + 0.5 * max_sink * T[:3, 2]
+        cand = np.asarray(tree.query_ball_point(centre, float(np.linalg.norm([w[i] / 2, hy, hz + max_sink / 2])) + 1e-9), int)
+        if not len(cand):
+            continue
+        L = (cloud[cand] - T[:3, 3]) @ T[:3, :3]
+        z = L[(np.abs(L[:, 0]) < w[i] / 2) & (np.abs(L[:, 1]) < hy) & (L[:, 2] > -hz) & (L[:, 2] < hz + max_sink), 2]
+        if len(z):
+            out[i] = np.clip(0.5 * (z.min() + z.max()), 0.0, max_sink)
+    return out
+
+
+def sink_on_cloud(poses, widths, cloud, gripper, table_z: float | None = None,
+                  max_sink: float = SINK_MAX, step: float = SINK_STEP, part_cloud=None):
+    """(poses, widths, sink (N,)): each grasp moved along its approach axis (grasp +z) towards
+    the middle, along the approach, of the observed points between its pads
+    (:func:`sink_targets`; of the part's points with ``part_cloud``: a mug's body behind its
+    handle does not count), in multiples of ``step``, as far as the gripper, at every step on
+    the way, stays free of the cloud (and above ``table_z``) at its recomputed tight opening
+    (:func:`grasp_widths`) and, with ``part_cloud``, a grasp whose fingers' contacts were on
+    the part (:func:`part_contact_mask`) keeps them there; a grasp with no such step is kept as
+    it was.
+
+    A generated grasp often closes on the near edge of a part: on development hammer scenes the
+    handle grasps that held had their pad centres 3 mm lower than those that dropped
+    (docs/paper_benchmark.md, "Levers tried"). Going no deeper than the middle of what lies
+    between the pads keeps a pad from passing the part's far edge (on a mug's handle loop the
+    fingers would close through the loop's hole). The steps are checked in order, so a grasp
+    never passes through an observed surface to reach a free pose beyond it."""
+    P = np.array(poses, float).reshape(-1, 4, 4)
+    w = np.broadcast_to(np.asarray(widths, float), (len(P),)).copy()
+    cloud = np.asarray(cloud, float).reshape(-1, 3)
+    sink = np.zeros(len(P))
+    if len(P) == 0 or len(cloud) == 0 or not max_sink > 0 or not step > 0:
+        return P, w, sink
+    part = None if part_cloud is None or not len(part_cloud) else np.asarray(part_cloud, float).reshape(-1, 3)
+    steps = np.floor(sink_targets(P, w, cloud if part is None else part, gripper, max_sink) / step + 1e-9).astype(int)
+    going = steps > 0
+    best_P, best_w = P.copy(), w.copy()
+    on_part = part_contact_mask(P, cloud, part, gripper) if part is not None else np.zeros(len(P), bool)
+    for k in range(1, int(steps.max(initial=0)) + 1):
+        idx = np.flatnonzero(going & (steps >= k))
+        if not len(idx):
+            break
+        C = P[idx].copy()
+        C[:, :3, 3] += (k * step) * C[:, :3, 2]
+        wc = grasp_widths(C, cloud, gripper)
+        free = cloud_collision_free(C, wc, cloud, gripper, table_z)
+        keep = on_part[idx] & free
+        if keep.any():     # off the part now: the step (and every deeper one) is refused
+            free[keep] = part_contact_mask(C[keep], cloud, part, gripper)
+        going[idx[~free]] = False
+        ok = idx[free]
+        best_P[ok], best_w[ok], sink[ok] = C[free], wc[free], k * step
+    return best_P, best_w, sink
+
+
 _DENSE_LIMIT = 100_000        # poses x points above which grasp_widths crops per grasp (the same
                               # answer; 256 grasps on a 4000-point cloud: 16 ms against 330 ms)
 REGION_MARGIN = 0.004         # m, the closing region's allowance beyond the pads' width

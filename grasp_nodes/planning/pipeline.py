@@ -53,7 +53,7 @@ from typing import Protocol, Sequence
 import numpy as np
 
 from ..cellconfig import cell_parameters
-from ..grasping.cloud import centre_on_cloud, commanded_openings
+from ..grasping.cloud import centre_on_cloud, commanded_openings, sink_on_cloud
 from ..grasping.completion import revolve_complete
 from ..grasping.refine import checked_roll_variants
 from ..gripper import GripperModel
@@ -105,6 +105,9 @@ class PlannerConfig:
                                       # IK) -> both arms generate again, generate_retries times
     reach_filter: bool = True         # drop the candidates whose grasp or pre-grasp no IK can reach
                                       # (grasp_nodes.kinematics.reach: a provable bound)
+    sink: bool = True                 # single arm: each candidate moved along its approach towards the
+                                      # middle of the part between its pads, as deep as the gripper stays
+                                      # free of the cloud and table (grasping.cloud.sink_on_cloud)
 
     def validate(self) -> "PlannerConfig":
         if self.num_samples < 1 or self.num_returned < 1 or self.max_ik_attempts < 1:
@@ -331,10 +334,11 @@ class Planner:
             res.timings.append((name, time.monotonic() - t))
 
     def _generate(self, res, dl, grounded: Grounded, jobs: list[tuple[str, int]], seed_offset: int = 0,
-                  cloud=None) -> dict:
+                  cloud=None, sink: bool = False) -> dict:
         """arm -> ArmCandidates (reachable-first), retrying with new seeds on NO_GRASP
-        (``seed + seed_offset + attempt``); centred and opened on ``cloud`` (default: the
-        grounded object cloud; single arm: the completed one, :meth:`_check_cloud`)."""
+        (``seed + seed_offset + attempt``); centred (and with ``sink`` sunk) and opened on
+        ``cloud`` (default: the grounded object cloud; single arm: the completed one,
+        :meth:`_check_cloud`)."""
         cloud = grounded.object_points if cloud is None else cloud
         out: dict = {}
         errors: dict = {}
@@ -352,6 +356,10 @@ class Planner:
                     return
                 if len(c) and self.cfg.centre:
                     P, W = centre_on_cloud(c.poses, c.widths, cloud, self.gripper, self.cfg.table_z)
+                    c = replace(c, poses=P, widths=W)
+                if len(c) and sink:
+                    P, W, _ = sink_on_cloud(c.poses, c.widths, cloud, self.gripper, self.cfg.table_z,
+                                            part_cloud=_region(grounded, region))
                     c = replace(c, poses=P, widths=W)
                 if len(c) and self.cfg.reach_filter:
                     keep = self._reach().within(arm, c.poses, self.cfg.pregrasp_offset_m)
@@ -412,7 +420,7 @@ class Planner:
         cloud = self._stage(res, "complete", "ground", dl, lambda: self._check_cloud(grounded))
         for arm in self._single_arm_order(parsed, grounded):
             try:
-                cands = self._generate(res, dl, grounded, [(arm, 0)], cloud=cloud)[arm]
+                cands = self._generate(res, dl, grounded, [(arm, 0)], cloud=cloud, sink=self.cfg.sink)[arm]
             except _StageError as e:
                 if e.err.status != Status.NO_IK:       # out of this arm's reach: the other may reach
                     raise
@@ -548,6 +556,11 @@ class Planner:
                 R = R[R != j]
                 queue = [q for q in queue if q[1] != j]
         raise last or _StageError("ik", GraspNodesError(Status.NO_IK, "no reachable pair"))
+
+
+def _region(grounded: "Grounded", k: int):
+    """Region ``k``'s points, or None where the grounding has no such region."""
+    return grounded.region_points[k] if 0 <= k < len(grounded.region_points) else None
 
 
 def _chain(first: "_StageError | None", then: "_StageError") -> "_StageError":

@@ -391,3 +391,32 @@ def test_completion_reaches_the_checks_and_never_the_generator(complete):
     selected = [k for what, k in seen if what == "select"]
     # completed: the body (not the two handles) turned three times about its axis, every 2nd point kept
     assert selected == ([n + 3 * 1500 // 2] if complete else [n])
+
+
+@pytest.mark.parametrize("sink", [False, True])
+def test_single_arm_candidates_are_sunk_on_the_checked_cloud_and_dual_ones_never(monkeypatch, sink):
+    import grasp_nodes.planning.pipeline as pipeline
+    calls = []
+
+    def logged(P, W, cloud, gripper, table_z, part_cloud=None):
+        calls.append((len(P), len(cloud), None if part_cloud is None else len(part_cloud), table_z))
+        Q = np.array(P)
+        Q[:, 2, 3] -= 0.004
+        return Q, np.asarray(W), np.full(len(P), 0.004)
+    monkeypatch.setattr(pipeline, "sink_on_cloud", logged)
+    g = _revolved_grounded()
+    cfg = replace(CFG, sink=sink, centre=False, reach_filter=False, open_wide=False)
+    st = Scripted(single(), Grounded(g.object_points, g.region_points[:1]), gen=lambda a, r, s: cands(3),
+                  ik=lambda a, T: True)
+    res = Planner(cfg, st, G).plan("x")
+    assert res.ok
+    if sink:
+        # the completed cloud of the checks (the body and the handle not asked for, turned
+        # three times, every 2nd point), the requested part's points, the table
+        assert calls == [(3, len(g.object_points) + 3 * 1560 // 2, 60, cfg.table_z)]
+        assert res.grasps[0].pose[2, 3] == pytest.approx(-0.004)
+    else:
+        assert calls == [] and res.grasps[0].pose[2, 3] == pytest.approx(0.0)
+    calls.clear()
+    st = Scripted(dual(), g, gen=lambda a, r, s: cands(2, y=0.07 if a == "left" else -0.07), ik=lambda a, T: True)
+    assert Planner(cfg, st, G).plan("x").ok and calls == []

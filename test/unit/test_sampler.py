@@ -260,3 +260,69 @@ def test_centring_keeps_a_grasp_whose_moved_gripper_would_collide(monkeypatch):
     # the check was asked of the moved pose at its new opening, with the table
     (Pm, wm, tz), = seen
     assert Pm[0, 0, 3] == pytest.approx(0.006, abs=5e-4) and wm[0] < 0.02 and tz == -0.18
+
+
+def _top_down(h):
+    """A grasp approaching straight down (grasp +z = base -z) with its pad centre h above z = 0."""
+    T = np.diag([1.0, -1.0, -1.0, 1.0])
+    T[2, 3] = h
+    return T
+
+
+def _rod(z0, z1, n=400, seed=0):
+    """Base-frame points of a 12 mm-long rod between the pads of :func:`_top_down`, z0..z1 high."""
+    rng = np.random.default_rng(seed)
+    return np.c_[rng.uniform(-0.005, 0.005, n), rng.uniform(-0.006, 0.006, n), rng.uniform(z0, z1, n)]
+
+
+def test_sinking_goes_to_the_middle_of_the_points_between_the_pads_in_steps():
+    from grasp_nodes.grasping.cloud import SINK_MAX, SINK_STEP, sink_on_cloud, sink_targets
+    g = load_gripper("baxter_electric")
+    # rod 20-30 mm high, pad centre at 35 mm: its middle lies 10 mm deeper, the fingertips clear
+    rod = _rod(0.020, 0.030)
+    assert sink_targets(_top_down(0.035)[None], [g.max_width], rod, g)[0] == pytest.approx(0.010, abs=2e-4)
+    P, W, sink = sink_on_cloud(_top_down(0.035)[None], [g.max_width], rod, g, table_z=0.0)
+    assert sink[0] == pytest.approx(0.010) and P[0, 2, 3] == pytest.approx(0.025)
+    assert np.allclose(P[0, :3, :3], _top_down(0)[:3, :3])
+    assert W[0] == pytest.approx(grasp_widths(P, rod, g)[0]) and cloud_collision_free(P, W, rod, g, 0.0)[0]
+    # a rod 0-10 mm high under a pad centre at 28 mm: its middle is 23 mm deeper (clipped to
+    # SINK_MAX), but the fingertips (20.2 mm past the pad centre) stop it at 6 mm
+    low = _rod(0.0, 0.010)
+    assert sink_targets(_top_down(0.028)[None], [g.max_width], low, g)[0] == pytest.approx(SINK_MAX)
+    P, W, sink = sink_on_cloud(_top_down(0.028)[None], [g.max_width], low, g, table_z=0.0)
+    assert sink[0] == pytest.approx(0.006)
+    deeper = P.copy()
+    deeper[0, 2, 3] -= SINK_STEP
+    assert not cloud_collision_free(deeper, W, low, g, 0.0)[0]
+    # the points' middle at or above the pad centre: nothing to do; nothing between the pads: neither
+    for h, pts in ((0.025, rod), (0.060, low)):
+        P, W, sink = sink_on_cloud(_top_down(h)[None], [0.03], pts, g, table_z=0.0)
+        assert sink[0] == 0 and np.array_equal(P[0], _top_down(h)) and W[0] == 0.03
+
+
+def test_sinking_stops_at_the_first_blocked_step(monkeypatch):
+    """A free pose beyond a blocked step is never reached: the gripper would pass through the
+    surface that blocked it. Nor one where a grasp on the part would leave it."""
+    from grasp_nodes.grasping.cloud import SINK_STEP, sink_on_cloud
+    g = load_gripper("baxter_electric")
+    rod = _rod(0.020, 0.030)                     # a 10 mm sink under a pad centre at 35 mm
+    steps = []
+
+    def step_of(P):
+        return int(round((0.035 - P[0, 2, 3]) / SINK_STEP))
+
+    def blocked_at_second_step(P, w, cloud, gripper, table_z=None):
+        steps.append(step_of(P))
+        return np.array([steps[-1] != 2])
+    monkeypatch.setattr(cloud_geometry, "cloud_collision_free", blocked_at_second_step)
+    P, _, sink = sink_on_cloud(_top_down(0.035)[None], [0.03], rod, g, table_z=0.0)
+    assert steps == [1, 2] and sink[0] == pytest.approx(SINK_STEP)
+    monkeypatch.setattr(cloud_geometry, "cloud_collision_free", lambda P, *a, **k: np.ones(len(P), bool))
+    asked = []
+
+    def on_part_until_third_step(P, cloud, part, gripper):
+        asked.append(step_of(P))
+        return np.array([asked[-1] < 3])
+    monkeypatch.setattr(cloud_geometry, "part_contact_mask", on_part_until_third_step)
+    P, _, sink = sink_on_cloud(_top_down(0.035)[None], [0.03], rod, g, table_z=0.0, part_cloud=rod)
+    assert asked == [0, 1, 2, 3] and sink[0] == pytest.approx(2 * SINK_STEP)
