@@ -110,8 +110,9 @@ def load_ratio(obj, P, gripper, share: float = 1.0, cfg=None) -> np.ndarray:
     return pinch_load_ratio(P, obj.com, 9.81 * obj.mass * ms * share, F, mu)
 
 
-def oracle_scene(scene, mode: str, part_name: str, budget: int = 2048, max_ik: int = 256,
-                 max_trials: int = 32, seed: int | None = None, cfg=None) -> dict:
+def oracle_scene(scene, mode: str, part_name: str, budget: int = SEARCH_LADDER[0][0],
+                 max_ik: int = SEARCH_LADDER[0][1], max_trials: int = SEARCH_LADDER[0][2],
+                 seed: int | None = None, cfg=None) -> dict:
     """Whether one grasp (``mode="single"``) or pair (``"dual"``) on ``part_name`` of the
     scene's target is reachable and succeeds in the judge. ``budget``: antipodal samples;
     ``max_ik``: IK attempts per arm; ``max_trials``: judge trials; ``cfg``: the judge's

@@ -370,6 +370,23 @@ def _method_planner(m: str, base, memo: dict, scene, frame, seed: int):
     return Planner(planner.cfg, _MethodStages(base, memo, **kw), planner.gripper)
 
 
+def run_method(m: str, base, memo: dict, scene, frame, seed: int, text: str):
+    """(PlanResult, Outcome): method ``m`` planned on the trial's frame by the shipped planner
+    and, where it planned, executed in the judge (the part of the success rule: the parsed one)."""
+    o = Outcome()
+    res = _method_planner(m, base, memo, scene, frame, seed).plan(text, timeout_s=600.0)
+    o.plan_s = sum(t for s, t in res.timings if s not in ("parse", "ground"))
+    if not res.ok:
+        o.stage = res.failed_stage
+        return res, o
+    part_name = (res.parsed.parts[0] if res.parsed.parts else None) or ""
+    o.cfr, o.part_hit, reason = _execute(scene, [(g.pose, g.width) for g in res.grasps], part_name)
+    o.lifted = reason == "ok"
+    o.success = o.lifted and o.part_hit
+    o.stage = "ok" if o.success else ("off_part" if o.lifted else f"sim:{reason}")
+    return res, o
+
+
 def _trial(task) -> dict:
     """One scene: every method planned by the shipped Planner, then executed in the judge."""
     from ..planning.local import Frame
@@ -387,21 +404,11 @@ def _trial(task) -> dict:
     methods = task[3] if len(task) > 3 else methods_for(mode)
     out = {"category": category, "seed": seed, "mode": mode}
     for m in methods:
-        o = Outcome()
-        res = _method_planner(m, base, memo, scene, frame, seed).plan(text, timeout_s=600.0)
+        res, o = run_method(m, base, memo, scene, frame, seed, text)
         if m == methods[0]:
             p = res.parsed
             out.update(parsed_object=p.object if p else "", parsed_mode=p.mode if p else None,
                        perceive_s=round(sum(t for s, t in res.timings if s in ("parse", "ground")), 3))
-        o.plan_s = sum(t for s, t in res.timings if s not in ("parse", "ground"))
-        if not res.ok:
-            o.stage = res.failed_stage
-        else:
-            part_name = (res.parsed.parts[0] if res.parsed.parts else None) or ""
-            o.cfr, o.part_hit, reason = _execute(scene, [(g.pose, g.width) for g in res.grasps], part_name)
-            o.lifted = reason == "ok"
-            o.success = o.lifted and o.part_hit
-            o.stage = "ok" if o.success else ("off_part" if o.lifted else f"sim:{reason}")
         out[m] = o.__dict__
         if m == "ours":      # the same plan in the sensitivity table's worlds
             ok = res.ok and o.part_hit

@@ -12,7 +12,7 @@ part its staging faces lies where the library's instance of the category has it
 Per scene, exactly as ``bench paper``'s trial: the frame rendered with D435-like depth noise
 (the scene seed), the category's instruction (``tasks.SINGLE``/``tasks.DUAL``; the bowl and
 the tray, which have none there, get one here in the same style), and the methods ``ours``
-and ``ours_gt`` planned by the shipped planner (``paper._method_planner``: config/cell.yaml's
+and ``ours_gt`` planned by the shipped planner (``paper.run_method``: config/cell.yaml's
 planner on the in-process stages, the scene seed) and executed in the MuJoCo judge
 (``paper._execute``). Single vs dual by the parsed mode of the instruction.
 
@@ -184,16 +184,7 @@ def _trial(mesh_id: str, obj, seed: int) -> dict:
            **_grounding_metrics(scene, frame, part)}
     memo: dict = {}
     for m in METHODS:
-        res = paper._method_planner(m, base, memo, scene, frame, seed).plan(text, timeout_s=600.0)
-        o = paper.Outcome(plan_s=sum(t for s, t in res.timings if s not in ("parse", "ground")))
-        if res.ok:
-            grasps = [(g.pose, g.width) for g in res.grasps]
-            o.cfr, o.part_hit, reason = paper._execute(scene, grasps, (res.parsed.parts or ("",))[0] or "")
-            o.lifted = reason == "ok"
-            o.success = o.lifted and o.part_hit
-            o.stage = "ok" if o.success else ("off_part" if o.lifted else f"sim:{reason}")
-        else:
-            o.stage = res.failed_stage
+        res, o = paper.run_method(m, base, memo, scene, frame, seed, text)
         row[m] = {**o.__dict__, "message": "" if res.ok else str(res.message)[:240]}
         if m == "ours":
             row["ground_on_target"] = _on_target(memo, frame)
