@@ -65,10 +65,38 @@ def _match(seg, inst_img, n_obj):
     return m
 
 
+MIN_CALIBRATION_POINTS = 15      # a part counts for the calibration when both it and its
+                                 # prediction have this many points (the grounder's region minimum)
+CONFIDENCE_BINS = (0.0, 0.6, 0.8, 0.9, 1.0001)
+
+
+def confidence_calibration(pairs) -> dict:
+    """How well the regions' confidence (:func:`grasp_nodes.grounding.ground.region_confidence`)
+    tells a good region from a bad one: per confidence bin, the regions' share and mean part
+    IoU; the rank correlation of the two; the median confidence of the regions below and above
+    IoU 0.5."""
+    from scipy.stats import spearmanr
+    a = np.asarray([(c, i) for c, i in pairs if np.isfinite(c)], float).reshape(-1, 2)
+    if len(a) < 3:
+        return {"part_confidence_regions": len(a)}
+    out = {"part_confidence_regions": len(a),
+           "part_confidence_spearman_iou": round(float(spearmanr(a[:, 0], a[:, 1])[0]), 3)}
+    for lo, hi in zip(CONFIDENCE_BINS[:-1], CONFIDENCE_BINS[1:]):
+        m = (a[:, 0] >= lo) & (a[:, 0] < hi)
+        key = f"part_iou_confidence_{lo:.1f}_{min(hi, 1.0):.1f}"
+        out[key + "_share"] = round(float(m.mean()), 3)
+        out[key + "_mean_iou"] = round(float(a[m, 1].mean()), 3) if m.any() else None
+    bad = a[:, 1] < 0.5
+    out["part_confidence_median_iou_below_0.5"] = round(float(np.median(a[bad, 0])), 3) if bad.any() else None
+    out["part_confidence_median_iou_above_0.5"] = round(float(np.median(a[~bad, 0])), 3) if (~bad).any() else None
+    return out
+
+
 def run(quick: bool = False, checkpoint=None) -> dict:
     import torch
     torch.set_num_threads(1)
     from ..grounding import Grounder, RegionRequest
+    from ..grounding.ground import region_confidence
     from ..grounding.model import part_space
     from ..grounding.segment import segment_frame
     cell = load_cell_config()
@@ -86,6 +114,7 @@ def run(quick: bool = False, checkpoint=None) -> dict:
     times = []
     seeds_used = []
     conf = np.zeros((len(names), len(names)), int)
+    calib: list[tuple[float, float]] = []      # (region confidence, part IoU) per instance and part
     for i in range(n_scenes):
         sc = compose_scene(SEED0 + i, n_objects=(2, 5), cell=cell)
         seeds_used += [o.seed for o in sc.objects]
@@ -126,6 +155,11 @@ def run(quick: bool = False, checkpoint=None) -> dict:
                 gm = (f.instance.ravel() == j + 1) & valid & (gpart == o.part_label(p))
                 inter_px[key] = inter_px.get(key, 0) + int((pm & gm).sum())
                 union_px[key] = union_px.get(key, 0) + int((pm | gm).sum())
+                if b.sum() >= MIN_CALIBRATION_POINTS and a.sum() >= MIN_CALIBRATION_POINTS:
+                    # the region as the grounder returns it (the points labelled as the part)
+                    # and how sure the network is of it, against its IoU on this instance
+                    calib.append((region_confidence(pred.part_probs, np.flatnonzero(a), pi),
+                                  float((a & b).sum() / (a | b).sum())))
         # selection + timing: the target by category, with its default part
         tgt = sc.objects[0]
         dp = vocab.categories[tgt.category].default_part or ""
@@ -177,6 +211,7 @@ def run(quick: bool = False, checkpoint=None) -> dict:
         "category_confusions": confusions,
         "selection_accuracy_category": round(sel_ok / max(sel_n, 1), 4),
         "selection_accuracy_colour_position": round(dup_ok / max(dup_n, 1), 4),
+        **confidence_calibration(calib),
         "ground_median_ms": round(float(np.median(times)), 1),
         "ground_p90_ms": round(float(np.percentile(times, 90)), 1),
         "object_seed_overlap_with_training": overlap,

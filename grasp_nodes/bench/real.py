@@ -39,6 +39,7 @@ from dataclasses import replace
 import numpy as np
 
 from . import paper
+from .grounding import confidence_calibration
 from .tasks import DUAL, SINGLE
 
 SEED_BASE = 30_000_000
@@ -127,12 +128,13 @@ def real_scene(obj, seed: int, cell=None):
 def _grounding_metrics(scene, frame, part: str) -> dict:
     """Category and requested-part grounding of the target by the planner's grounder (see
     the module docstring)."""
+    from ..grounding.ground import region_confidence
     from ..grounding.model import part_space
     from ..grounding.segment import segment_frame
     from .grounding import _match
     g, cam = paper._CTX["grounder"], paper._CTX["cell"].camera
     obj = scene.objects[0]
-    out = {"segmented": False, "predicted_category": "", "part_inter": 0, "part_union": 0}
+    out = {"segmented": False, "predicted_category": "", "part_inter": 0, "part_union": 0, "part_confidence": None}
     seg = segment_frame(frame.depth, frame.color, cam, frame.T_base_camera, g.seg_cfg, g.table_height_hint)
     k = _match(seg, frame.instance, len(scene.objects)).get(0)
     if k is None:
@@ -145,8 +147,11 @@ def _grounding_metrics(scene, frame, part: str) -> dict:
     on_target = frame.instance.ravel()[c.pixels] == 1
     truth = np.where(on_target, frame.part.ravel()[c.pixels] == obj.part_label(part), False)
     hit = pred.labels == space.index(part)
+    # how sure the network is of the region it labels as the part (the grounder's confidence)
+    conf = region_confidence(pred.part_probs, np.flatnonzero(hit), space.index(part))
     out.update(segmented=True, predicted_category=names[int(np.argmax(probs[k]))],
-               part_inter=int((hit & truth).sum()), part_union=int((hit | truth).sum()))
+               part_inter=int((hit & truth).sum()), part_union=int((hit | truth).sum()),
+               part_confidence=round(conf, 4) if np.isfinite(conf) else None)
     return out
 
 
@@ -230,6 +235,9 @@ def summarise(rows: list[dict]) -> dict:
            "real_segmented_rate": _mean(r["segmented"] for r in rows),
            "real_ground_on_target": _mean(r["ground_on_target"] for r in rows),
            "real_parse_correct": _mean(r["parsed_object"] == r["category"] for r in rows),
+           **{f"real_{k}": v for k, v in confidence_calibration(
+               [(r["part_confidence"], r["part_inter"] / r["part_union"]) for r in rows
+                if r.get("part_confidence") is not None and r["part_union"]]).items()},
            "real_category_confusions": dict(Counter(f"{r['category']}->{r['predicted_category'] or 'unsegmented'}"
                                                     for r in rows if r["predicted_category"] != r["category"]))}
     for mode in ("single", "dual"):

@@ -26,7 +26,10 @@ class GroundingResult:
     object_points (N,3) float32 base frame metres; region_points: one (M_i,3) per requested
     region, same order; object_mask (H,W) bool; region_masks one (H,W) bool per region.
     category: the recognised (or, when the network disagrees, the requested) category;
-    confidence: the network's probability of it. timings_ms per stage."""
+    confidence: the network's probability of it; region_confidence: one per region, the part
+    network's mean probability, over the region's observed points, of the region's part (of
+    "not background" for a region that names no part; points inferred by symmetry do not
+    count: :func:`region_confidence`). timings_ms per stage."""
     status: Status
     message: str
     category: str = ""
@@ -38,6 +41,7 @@ class GroundingResult:
     object_labels: np.ndarray = field(default_factory=lambda: np.zeros(0, np.int64))
     timings_ms: dict = field(default_factory=dict)
     instances: int = 0
+    region_confidence: list = field(default_factory=list)
 
     @property
     def ok(self) -> bool:
@@ -131,6 +135,8 @@ class Grounder:
         obj = pred.labels != len(self.space) - 1
         keep = obj & self._inliers(c.points, obj)
         pts, lab, pix = c.points[keep], pred.labels[keep], c.pixels[keep]
+        probs_kept = pred.part_probs[keep] if pred.part_probs is not None else None
+        n_seen = len(pts)
         if len(pts) < self.min_region_points:
             raise GraspNodesError(Status.UNKNOWN_OBJECT, f"the {label_cat} cluster has too few "
                                   f"object points ({len(pts)})")
@@ -139,12 +145,14 @@ class Grounder:
         # from the body's symmetry (appended points have no pixel)
         pts, lab, n_inferred = complete_for_requests(pts, lab, self.space, cat, regs)
         pix = np.concatenate([pix, np.full(n_inferred, -1, pix.dtype)])
-        region_pts, region_masks = [], []
+        region_pts, region_masks, region_conf = [], [], []
         for r in regs:
             idx = region_indices(pts, lab, self.space, cat, r, self.min_region_points)
             rk = remove_outliers(pts[idx], self.outlier_k, self.outlier_std)
             idx = idx[rk]
             region_pts.append(pts[idx])
+            region_conf.append(region_confidence(probs_kept, idx[idx < n_seen],
+                                                 self.space.index(r.part) if r.part else None))
             m = np.zeros(H * W, bool)
             m[pix[idx][pix[idx] >= 0]] = True
             region_masks.append(m.reshape(H, W))
@@ -154,14 +162,16 @@ class Grounder:
         tm["total"] = 1e3 * (time.perf_counter() - t0)
         conf = float(probs[k][names.index(label_cat)])
         pred_name = names[int(np.argmax(probs[k]))]
-        msg = f"{label_cat} ({conf:.2f}) with {len(pts)} points, {len(regs)} region(s)"
+        msg = (f"{label_cat} ({conf:.2f}) with {len(pts)} points, {len(regs)} region(s) ("
+               + ", ".join(f"{r.part or 'object'}{' ' + r.split if r.split else ''} {rc:.2f}"
+                           for r, rc in zip(regs, region_conf)) + ")")
         if n_inferred:
             msg += f"; {n_inferred} points of an unseen instance inferred by symmetry"
         if pred_name != label_cat:
             msg += f"; the network's best guess was {pred_name} ({float(probs[k].max()):.2f})"
         return GroundingResult(Status.SUCCESS, msg, label_cat, conf, pts.astype(np.float32),
                                [p.astype(np.float32) for p in region_pts], omask.reshape(H, W),
-                               region_masks, lab, tm, len(insts))
+                               region_masks, lab, tm, len(insts), region_conf)
 
     def _inliers(self, points, obj_mask, max_points: int = 20000):
         """Statistical outlier removal on the object's points (large clusters, which the
@@ -171,6 +181,16 @@ class Grounder:
         if len(idx) <= max_points:
             keep[idx] = remove_outliers(points[idx], self.outlier_k, self.outlier_std)
         return keep
+
+
+def region_confidence(part_probs, idx, part_label: int | None) -> float:
+    """The part network's mean probability of ``part_label`` over the points ``idx`` (rows of
+    ``part_probs``, (M, P)); with ``part_label`` None, of anything but background (the last
+    label). NaN when there is no point or no probability to average."""
+    if part_probs is None or len(idx) == 0:
+        return float("nan")
+    P = np.asarray(part_probs)[np.asarray(idx, int)]
+    return float(np.mean(1.0 - P[:, -1] if part_label is None else P[:, part_label]))
 
 
 def cli_ground(bag, object: str, part: str = "", png=None, colour: str = "", position: str = "",

@@ -20,10 +20,13 @@ DEFAULT_CHECKPOINT = "weights/grounding/model.pt"
 @dataclass(eq=False)
 class Prediction:
     """category_probs (C,) over vocab.category_names; labels (M,) int global part label per
-    input point (background = len(part_space)-1); category = the one the parts were labelled for."""
+    input point (background = len(part_space)-1); category = the one the parts were labelled for;
+    part_probs (M, P) each point's probability of every global part label (the 3-NN vote of the
+    passes' softmax, rows sum to 1; labels = its argmax)."""
     category_probs: np.ndarray
     labels: np.ndarray
     category: str
+    part_probs: np.ndarray | None = None
 
 
 class PartPredictor:
@@ -100,5 +103,7 @@ class PartPredictor:
         k = min(3, len(uniq))
         _, nn = tree.query(pts, k=k)
         nn = nn.reshape(len(pts), k)
-        labels = acc[nn].sum(1).argmax(-1)
-        return Prediction(probs.cpu().numpy(), labels.astype(np.int64), self.cats[ci])
+        vote = acc[nn].sum(1)
+        vote /= np.maximum(vote.sum(1, keepdims=True), 1e-12)
+        labels = vote.argmax(-1)
+        return Prediction(probs.cpu().numpy(), labels.astype(np.int64), self.cats[ci], vote.astype(np.float32))

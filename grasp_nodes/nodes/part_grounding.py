@@ -279,6 +279,7 @@ class PartGrounding(Node):
             return
         response.category = res.category
         response.confidence = float(res.confidence)
+        response.region_confidence = [float(x) for x in res.region_confidence]
         f = self.cfg.base_frame
         response.object_cloud = cv.numpy_to_cloud(res.object_points, f, stamp_ns)
         response.region_clouds = [cv.numpy_to_cloud(p, f, stamp_ns) for p in res.region_points]

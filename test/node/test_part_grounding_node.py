@@ -43,6 +43,8 @@ def test_mug_handle_success(rig, scene_frame):
     assert r.category == "mug" and 0 < r.confidence <= 1
     assert r.header.frame_id == "base" and cv.stamp_to_ns(r.header.stamp) == st
     assert len(r.region_clouds) == 1 and len(r.region_masks) == 1
+    assert len(r.region_confidence) == 1 and 0 < r.region_confidence[0] <= 1
+    assert f"handle {r.region_confidence[0]:.2f}" in r.message
     pts = cv.cloud_to_numpy(r.region_clouds[0])
     assert len(pts) > 20 and r.region_clouds[0].header.frame_id == "base"
     obj = cv.cloud_to_numpy(r.object_cloud)

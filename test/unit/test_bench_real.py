@@ -182,7 +182,8 @@ def _o(stage, cfr=False, part_hit=False, plan_s=1.0):
 def _row(mesh, cat, mode, pred, inter, union, ours, gt, on_target=1.0):
     return {"mesh": mesh, "category": cat, "seed": 0, "mode": mode, "text": "", "part": "", "parsed_object": cat,
             "n_objects": 3, "segmented": bool(pred), "predicted_category": pred, "part_inter": inter,
-            "part_union": union, "ground_on_target": on_target, "ours": ours, "ours_gt": gt}
+            "part_union": union, "ground_on_target": on_target, "ours": ours, "ours_gt": gt,
+            "part_confidence": round(0.5 + inter / 200, 3) if union else None}
 
 
 def _rows():
@@ -205,6 +206,9 @@ def test_summarise_hand_made_rows():
     assert s["real_part_iou"] == 0.45                             # mean of mug 0.4 and tray 0.5 (bowl: none)
     assert s["real_ground_on_target"] == 1.0                      # the failed grounding (None) left out
     assert s["real_category_confusions"] == {"mug->bowl": 1, "bowl->unsegmented": 1, "tray->basin": 1}
+    # the part confidence against the part IoU, over the four segmented rows (IoU 0.5, 0.3, 0.25, 0.75)
+    assert s["real_part_confidence_regions"] == 4 and s["real_part_confidence_spearman_iou"] == 0.632
+    assert s["real_part_iou_confidence_0.6_0.8_share"] == 0.75 and s["real_part_iou_confidence_0.0_0.6_mean_iou"] == 0.25
     assert s["real_single_gsr_ours"] == 0.333 and s["real_single_cfr_ours"] == 0.667
     assert s["real_single_gsr_ours_gt"] == 0.333 and s["real_single_cfr_ours_gt"] == 0.667
     assert s["real_dual_gsr_ours"] == 0.5 and s["real_dual_cfr_ours"] == 0.5

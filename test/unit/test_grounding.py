@@ -288,6 +288,32 @@ def test_ground_mug_handle(grounder, frame_scene):
     on_handle = (gt_obj & (f.part == sc.objects[0].part_label("handle")) & hm).sum() / hm.sum()
     assert on_handle > 0.6
     assert r.object_points.dtype == np.float32 and r.object_points.shape[1] == 3
+    # the region's confidence, as the message reports it
+    assert len(r.region_confidence) == 1 and 0.0 <= r.region_confidence[0] <= 1.0
+    assert f"handle {r.region_confidence[0]:.2f}" in r.message
+    whole = grounder.ground(f.color, f.depth, CELL.camera, f.T_base_camera, "mug")
+    assert whole.ok and len(whole.region_confidence) == 1 and f"object {whole.region_confidence[0]:.2f}" in whole.message
+
+
+def test_region_confidence_is_the_mean_probability_of_the_regions_part():
+    from grasp_nodes.grounding.ground import region_confidence
+    P = np.array([[0.7, 0.2, 0.1], [0.5, 0.1, 0.4], [0.0, 0.0, 1.0]])     # last column: background
+    assert region_confidence(P, [0, 1], 0) == pytest.approx(0.6)
+    assert region_confidence(P, [0, 1, 2], None) == pytest.approx((0.9 + 0.6 + 0.0) / 3)   # not background
+    assert np.isnan(region_confidence(P, [], 0)) and np.isnan(region_confidence(None, [0], 0))
+
+
+def test_confidence_calibration_bins_and_ranks():
+    from grasp_nodes.bench.grounding import confidence_calibration
+    pairs = [(0.95, 0.9), (0.92, 0.8), (0.85, 0.7), (0.7, 0.4), (0.5, 0.2), (float("nan"), 0.5)]
+    c = confidence_calibration(pairs)
+    assert c["part_confidence_regions"] == 5 and c["part_confidence_spearman_iou"] == pytest.approx(1.0)
+    assert c["part_iou_confidence_0.9_1.0_share"] == pytest.approx(0.4)
+    assert c["part_iou_confidence_0.9_1.0_mean_iou"] == pytest.approx(0.85)
+    assert c["part_iou_confidence_0.0_0.6_mean_iou"] == pytest.approx(0.2)
+    assert c["part_confidence_median_iou_below_0.5"] == pytest.approx(0.6)
+    assert c["part_confidence_median_iou_above_0.5"] == pytest.approx(0.92)
+    assert confidence_calibration([(0.5, 0.5)]) == {"part_confidence_regions": 1}
 
 
 def test_ground_bad_inputs(grounder, frame_scene):
