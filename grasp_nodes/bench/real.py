@@ -309,3 +309,35 @@ def run(quick: bool = False, root=None, log=lambda s: print(s, flush=True)) -> d
             "workers": 1, "planner_config": PlannerConfig.from_cell().__dict__, "realset_load_s": round(load_s, 1),
             **summarise(rows), "trials_wall_s": round(time.perf_counter() - t0, 1),
             "validation_only": "real meshes (grasp_nodes.realset): never trained or calibrated on"}
+
+
+def markdown_tables(s: dict) -> str:
+    """The headline, per-category and per-mesh tables of a `bench real` summary as Markdown
+    (docs/realset.md)."""
+    f = lambda v: "-" if v is None else f"{v:.2f}"
+    stages = lambda d: ", ".join(f"{k} {v}" for k, v in d.items())
+    L = ["| | all | single ({}) | dual ({}) |".format(s["real_single_scenes"], s["real_dual_scenes"]),
+         "|---|---|---|---|",
+         f"| category accuracy | {f(s['real_category_accuracy'])} | | |",
+         f"| part IoU (mean over categories / pooled) | {f(s['real_part_iou'])} / {f(s['real_part_iou_pooled'])} | | |",
+         f"| ground on target | {f(s['real_ground_on_target'])} | | |"]
+    for m in METHODS:
+        for k in ("gsr", "cfr"):
+            L.append(f"| {k.upper()} {m} | | {s[f'real_single_{k}_{m}']:.3f} | {s[f'real_dual_{k}_{m}']:.3f} |")
+    L.append("| plan median s, " + " / ".join(METHODS) + " | " + " / ".join(f(s[f"real_plan_median_s_{m}"]) for m in METHODS)
+             + " | " + " / ".join(f(s[f"real_single_plan_median_s_{m}"]) for m in METHODS) + " | "
+             + " / ".join(f(s[f"real_dual_plan_median_s_{m}"]) for m in METHODS) + " |")
+    L += ["", "Per category:", "",
+          "| category | mode | scenes | category acc. | part IoU | " + " | ".join(f"GSR / CFR {m}" for m in METHODS) + " |",
+          "|---" * (5 + len(METHODS)) + "|"]
+    for c, g in s["real_per_category"].items():
+        L.append(f"| {c} | {g['mode']} | {g['n']} | {f(g['category_accuracy'])} | {f(g['part_iou'])} | "
+                 + " | ".join(f"{f(g[m]['gsr'])} / {f(g[m]['cfr'])}" for m in METHODS) + " |")
+    L += ["", "Per mesh (GSR and the stage of every scene):", "",
+          "| mesh | category | category acc. | part IoU | on target | GSR " + " / ".join(METHODS) + " | "
+          + " | ".join(f"stages {m}" for m in METHODS) + " |", "|---" * (5 + len(METHODS)) + "|"]
+    for mid, g in s["real_per_mesh"].items():
+        L.append(f"| {mid} | {g['category']} | {f(g['category_accuracy'])} | {f(g['part_iou'])} | "
+                 f"{f(g['ground_on_target'])} | " + " / ".join(f(g[m]["gsr"]) for m in METHODS) + " | "
+                 + " | ".join(stages(g[m]["stages"]) for m in METHODS) + " |")
+    return "\n".join(L) + "\n"

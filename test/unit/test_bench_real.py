@@ -239,3 +239,12 @@ def test_missing_cache_is_a_clear_error(tmp_path):
         real.check_cache(tmp_path)
     with pytest.raises(RuntimeError, match=r"bench real needs .* mesh files missing"):
         real.run(quick=True, root=tmp_path)
+
+
+def test_markdown_tables_carry_every_category_and_mesh():
+    md = real.markdown_tables(real.summarise(_rows()))
+    assert "| GSR ours | | 0.333 | 0.500 |" in md
+    assert "| tray | dual | 2 | 0.50 | 0.50 | 0.50 / 0.50 | 0.50 / 1.00 |" in md
+    for mesh in ("mugA", "mugB", "bowlA", "trayA"):
+        assert f"| {mesh} |" in md
+    assert "sim:no_contact 1" in md
