@@ -264,10 +264,11 @@ def sink_on_cloud(poses, widths, cloud, gripper, table_z: float | None = None,
 
     A generated grasp often closes on the near edge of a part: on development hammer scenes the
     handle grasps that held had their pad centres 3 mm lower than those that dropped
-    (docs/paper_benchmark.md, "Levers tried"). Going no deeper than the middle of what lies
-    between the pads keeps a pad from passing the part's far edge (on a mug's handle loop the
-    fingers would close through the loop's hole). The steps are checked in order, so a grasp
-    never passes through an observed surface to reach a free pose beyond it."""
+    (docs/paper_benchmark.md, "Levers tried"). Going no deeper than the middle of the part's
+    points between the pads is meant to keep the pads on the part rather than past its far
+    edge; on thin mug-handle loops the judge still finds one finger off the handle more often
+    than without sinking (docs/judge.md, the part rule's resolution). The steps are checked in
+    order, so a grasp never passes through an observed surface to reach a free pose beyond it."""
     P = np.array(poses, float).reshape(-1, 4, 4)
     w = np.broadcast_to(np.asarray(widths, float), (len(P),)).copy()
     cloud = np.asarray(cloud, float).reshape(-1, 3)

@@ -326,3 +326,15 @@ def test_sinking_stops_at_the_first_blocked_step(monkeypatch):
     monkeypatch.setattr(cloud_geometry, "part_contact_mask", on_part_until_third_step)
     P, _, sink = sink_on_cloud(_top_down(0.035)[None], [0.03], rod, g, table_z=0.0, part_cloud=rod)
     assert asked == [0, 1, 2, 3] and sink[0] == pytest.approx(2 * SINK_STEP)
+
+
+def test_sinking_aims_at_the_middle_of_the_part_not_of_everything_between_the_pads():
+    """A handle (20-30 mm high) in front of body points deeper down (0-6 mm): with the part's
+    points the target is the handle's middle, 10 mm below a pad centre at 35 mm; with every
+    point it would be the middle of both, deeper."""
+    from grasp_nodes.grasping.cloud import sink_targets
+    g = load_gripper("baxter_electric")
+    handle, body = _rod(0.020, 0.030), _rod(0.0, 0.006, seed=1)
+    T = _top_down(0.035)[None]
+    assert sink_targets(T, [g.max_width], handle, g)[0] == pytest.approx(0.010, abs=2e-4)
+    assert sink_targets(T, [g.max_width], np.r_[handle, body], g)[0] > 0.011
