@@ -308,6 +308,7 @@ class Planner:
         if not (isinstance(timeout_s, (int, float)) and 1e-3 <= timeout_s <= 3600.0):
             return PlanResult(Status.INVALID_REQUEST, f"timeout_s must be in [0.001, 3600] s, got {timeout_s}")
         res = PlanResult(Status.INTERNAL, "")
+        t0 = time.monotonic()
         dl = Deadline(float(timeout_s), start, cancelled, on_stage, self.cfg.max_frame_age_s)
         try:
             self._plan(text, dl, res)
@@ -315,8 +316,10 @@ class Planner:
             res.status, res.message, res.failed_stage = e.err.status, e.err.message, e.stage
             return res
         res.status = Status.SUCCESS
+        # the plan's own wall time (the two arms generate concurrently: the sum of the stage
+        # timings would count that time twice)
         res.message = (f"{res.mode}-arm plan for {res.parsed.object} ({', '.join(g.arm for g in res.grasps)}) "
-                       f"in {sum(t for _, t in res.timings):.2f} s")
+                       f"in {time.monotonic() - t0:.2f} s")
         return res
 
     # -------------------------------------------------------------- plumbing

@@ -420,3 +420,21 @@ def test_single_arm_candidates_are_sunk_on_the_checked_cloud_and_dual_ones_never
     calls.clear()
     st = Scripted(dual(), g, gen=lambda a, r, s: cands(2, y=0.07 if a == "left" else -0.07), ik=lambda a, T: True)
     assert Planner(cfg, st, G).plan("x").ok and calls == []
+
+
+def test_success_message_reports_the_plans_wall_time_not_the_sum_of_concurrent_stages():
+    class Concurrent(Scripted):
+        parallel_generation = True
+
+        def generate(self, arm, grounded, region, seed, n, k, dl):
+            time.sleep(0.2)
+            return super().generate(arm, grounded, region, seed, n, k, dl)
+    st = Concurrent(dual(), grounded(0.05, -0.05), gen=lambda a, r, s: cands(2, y=0.05 if a == "left" else -0.05),
+                    ik=lambda a, T: True)
+    t = time.monotonic()
+    res = Planner(CFG, st, G).plan("x")
+    wall = time.monotonic() - t
+    assert res.ok
+    reported = float(res.message.rsplit(" in ", 1)[1].removesuffix(" s"))
+    summed = sum(d for _, d in res.timings)
+    assert summed >= 0.4 and reported <= wall + 0.01 and reported < summed - 0.1
