@@ -249,19 +249,33 @@ class PartGrounding(Node):
             raise RequestError(f"max_frame_age_s must be in [0, {MAX_FRAME_AGE_S:g}] s (0 = any age), "
                                f"got {request.max_frame_age_s}")
 
+    def _fresh_frame(self, max_age_s: float, poll_s: float = 0.02):
+        """The latest frame once it is at most ``max_age_s`` old, waiting at most ``max_age_s``
+        for one (the sensor subscriptions run in their own callback group); None when none came."""
+        t_end = time.monotonic() + max_age_s
+        while self.sync.age_s() > max_age_s:
+            if time.monotonic() >= t_end:
+                return None
+            time.sleep(poll_s)
+        return self.sync.get()
+
     def _ground(self, request, response) -> None:
         self._check_request(request)
         frame = self.sync.get()
         if frame is None:
             raise GraspNodesError(Status.NO_DATA, "no synchronised colour/depth/camera_info frame received yet")
-        stamp_ns, cmsg, dmsg, imsg = frame
         # age by arrival on the steady clock: replayed bags carry old stamps, and a stalled
         # camera is one whose frames stopped arriving
-        age = self.sync.age_s()
         limits = [x for x in (float(request.max_frame_age_s), self.cfg.max_frame_age_s) if x > 0]
+        if limits and self.sync.age_s() > min(limits):
+            # a camera (or a replay) that paused while the cores were busy with the last plan's
+            # generation: wait as long again for a fresh frame before answering NO_DATA
+            frame = self._fresh_frame(min(limits)) or frame
+        age = self.sync.age_s()
         if limits and age > min(limits):
-            raise GraspNodesError(Status.NO_DATA, f"latest frame is {age:.2f} s old (no frame since), older than "
-                                  f"max_frame_age_s {min(limits):.2f}")
+            raise GraspNodesError(Status.NO_DATA, f"latest frame is {age:.2f} s old (no frame since, waited "
+                                  f"{min(limits):.2f} s more), older than max_frame_age_s {min(limits):.2f}")
+        stamp_ns, cmsg, dmsg, imsg = frame
         color = cv.image_to_numpy(cmsg)
         if color.ndim != 3:
             raise RequestError(f"colour image must be rgb8/bgr8, got {cmsg.encoding}")

@@ -139,3 +139,27 @@ def test_camera_pose_from_tf_static_wins_over_the_extrinsic_topic(rig, scene_fra
     obj = cv.cloud_to_numpy(r.object_cloud)
     # the cloud moved with the camera: the mug now appears 10 cm further +y in the base frame
     assert abs(obj[:, 1].mean() - (sc.poses[0][1, 3] + 0.10)) < 0.05
+
+
+def test_a_stale_frame_waits_as_long_again_for_a_fresh_one():
+    """The latest frame older than the limit: a frame that arrives within the limit is used
+    (a replay or camera that paused while the cores were busy); none, and the answer is None
+    (NO_DATA) after about the limit."""
+    import time
+    from types import SimpleNamespace
+
+    class Sync:
+        def __init__(self, fresh_after):
+            self.t0, self.fresh_after = time.monotonic(), fresh_after
+
+        def age_s(self):
+            return 0.01 if time.monotonic() - self.t0 >= self.fresh_after else 5.0
+
+        def get(self):
+            return "the fresh frame"
+    t = time.monotonic()
+    assert PartGrounding._fresh_frame(SimpleNamespace(sync=Sync(0.2)), 0.5) == "the fresh frame"
+    assert 0.19 <= time.monotonic() - t < 0.45
+    t = time.monotonic()
+    assert PartGrounding._fresh_frame(SimpleNamespace(sync=Sync(10.0)), 0.3) is None
+    assert 0.29 <= time.monotonic() - t < 0.6
