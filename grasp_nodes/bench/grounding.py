@@ -65,8 +65,6 @@ def _match(seg, inst_img, n_obj):
     return m
 
 
-MIN_CALIBRATION_POINTS = 15      # a part counts for the calibration when both it and its
-                                 # prediction have this many points (the grounder's region minimum)
 CONFIDENCE_BINS = (0.0, 0.6, 0.8, 0.9, 1.0001)
 
 
@@ -155,7 +153,7 @@ def run(quick: bool = False, checkpoint=None) -> dict:
                 gm = (f.instance.ravel() == j + 1) & valid & (gpart == o.part_label(p))
                 inter_px[key] = inter_px.get(key, 0) + int((pm & gm).sum())
                 union_px[key] = union_px.get(key, 0) + int((pm | gm).sum())
-                if b.sum() >= MIN_CALIBRATION_POINTS and a.sum() >= MIN_CALIBRATION_POINTS:
+                if min(a.sum(), b.sum()) >= g.min_region_points:   # as large as a region the grounder returns
                     # the region as the grounder returns it (the points labelled as the part)
                     # and how sure the network is of it, against its IoU on this instance
                     calib.append((region_confidence(pred.part_probs, np.flatnonzero(a), pi),

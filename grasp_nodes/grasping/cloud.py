@@ -236,16 +236,10 @@ def sink_targets(poses, widths, cloud, gripper, max_sink: float = SINK_MAX) -> n
     out = np.zeros(len(P))
     if len(P) == 0 or len(cloud) == 0:
         return out
+    cloud = np.asarray(cloud, float).reshape(-1, 3)
     tree = cloud_index(cloud)[0]
-    hy, hz = gripper.pad_width / 2, gripper.pad_length / 2
     for i, T in enumerate(P):
-        # the region between the pads, reaching max_sink beyond their far edge
-        centre = T[:3, 3] + 0.5 * max_sink * T[:3, 2]
-        cand = np.asarray(tree.query_ball_point(centre, float(np.linalg.norm([w[i] / 2, hy, hz + max_sink / 2])) + 1e-9), int)
-        if not len(cand):
-            continue
-        L = (cloud[cand] - T[:3, 3]) @ T[:3, :3]
-        z = L[(np.abs(L[:, 0]) < w[i] / 2) & (np.abs(L[:, 1]) < hy) & (L[:, 2] > -hz) & (L[:, 2] < hz + max_sink), 2]
+        z = _pad_slab(cloud, gripper, T, w[i], tree, beyond=max_sink)[0][:, 2]
         if len(z):
             out[i] = np.clip(0.5 * (z.min() + z.max()), 0.0, max_sink)
     return out
@@ -334,20 +328,22 @@ class CloudContacts:
     normals: np.ndarray        # (k,3), into the object
 
 
-def _pad_slab(cloud: np.ndarray, gripper: GripperModel, T: np.ndarray, width: float, tree: cKDTree | None = None):
+def _pad_slab(cloud: np.ndarray, gripper: GripperModel, T: np.ndarray, width: float, tree: cKDTree | None = None,
+              beyond: float = 0.0):
     """(Q, idx): the indices (ascending) of the cloud's points between the pads opened to
-    ``width`` (inside the pads' width and length) and those points in the grasp frame (len(idx),3).
+    ``width`` (inside the pads' width and length, the length reaching ``beyond`` past the pads'
+    far edge along the approach) and those points in the grasp frame (len(idx),3).
     With ``tree`` (the cloud's KD-tree) only the points within the slab's bounding sphere are
     transformed; the answer is the same."""
     hy, hz = gripper.pad_width / 2, gripper.pad_length / 2
     if tree is not None:
-        cand = np.sort(np.asarray(tree.query_ball_point(T[:3, 3], float(np.linalg.norm([width / 2, hy, hz]))
+        cand = np.sort(np.asarray(tree.query_ball_point(T[:3, 3], float(np.linalg.norm([width / 2, hy, hz + beyond]))
                                                         + 1e-9), int))
     else:
         cand = np.arange(len(cloud))
     Tinv = np.linalg.inv(T)
     P = cloud[cand] @ Tinv[:3, :3].T + Tinv[:3, 3]
-    slab = (np.abs(P[:, 1]) < hy) & (np.abs(P[:, 2]) < hz) & (np.abs(P[:, 0]) < width / 2)
+    slab = (np.abs(P[:, 1]) < hy) & (P[:, 2] > -hz) & (P[:, 2] < hz + beyond) & (np.abs(P[:, 0]) < width / 2)
     return P[slab], cand[slab]
 
 
