@@ -45,13 +45,16 @@ class ViewSample:
 
 
 def scene_samples(seed: int, cell: CellConfig, rng: np.random.Generator, max_points: int = 2048,
-                  min_pixels: int = 150, seg_cfg: SegmentConfig = SegmentConfig()) -> list[ViewSample]:
+                  min_pixels: int = 150, seg_cfg: SegmentConfig = SegmentConfig(),
+                  variety: bool = False) -> list[ViewSample]:
+    """The samples of one rendered scene; `variety`: objects from the broadened shape
+    families (objects/variety.py) instead of the benchmark library."""
     vocab = load_vocabulary()
     space = part_space(vocab)
     cats = list(vocab.category_names)
     bg = len(space) - 1
     n_hi = int(rng.choice([1, 2, 3, 4], p=[0.15, 0.3, 0.3, 0.25]))
-    scene = compose_scene(seed, n_objects=(1, n_hi), cell=cell)
+    scene = compose_scene(seed, n_objects=(1, n_hi), cell=cell, variety=variety)
     frame = render_frame(scene, cell.camera, rng=rng)
     H, W = frame.depth.shape
     inst = frame.instance.ravel()
@@ -119,15 +122,17 @@ def _make(px, frame, cell, glab, pinst, color, obj, cats, zt, max_points, rng, s
 
 
 def generate_cache(path: Path, n_scenes: int, seed0: int = 0, max_points: int = 2048,
-                   cell: CellConfig | None = None, log=print, time_budget_s: float | None = None) -> dict:
-    """Render n_scenes scenes (seeds seed0..) into one .npz of concatenated samples."""
+                   cell: CellConfig | None = None, log=print, time_budget_s: float | None = None,
+                   variety: bool = False) -> dict:
+    """Render n_scenes scenes (seeds seed0..) into one .npz of concatenated samples
+    (`variety`: the broadened shape families, see scene_samples)."""
     cell = cell or load_cell_config()
     rng = np.random.default_rng(seed0 + 12345)
     samples: list[ViewSample] = []
     t0 = time.monotonic()
     for i in range(n_scenes):
         try:
-            samples += scene_samples(seed0 + i, cell, rng, max_points)
+            samples += scene_samples(seed0 + i, cell, rng, max_points, variety=variety)
         except RuntimeError:        # the target could not be placed: skip the scene
             continue
         if (i + 1) % 100 == 0:
@@ -136,7 +141,9 @@ def generate_cache(path: Path, n_scenes: int, seed0: int = 0, max_points: int = 
         if time_budget_s is not None and time.monotonic() - t0 > time_budget_s:
             log(f"data: time budget reached after {i + 1} scenes")
             break
-    return save_samples(path, samples)
+    info = save_samples(path, samples)
+    info["variety"] = bool(variety)
+    return info
 
 
 def save_samples(path: Path, samples: list[ViewSample]) -> dict:

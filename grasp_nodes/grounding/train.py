@@ -130,6 +130,8 @@ def main(argv=None) -> int:
     ap.add_argument("--class-weight-power", type=float, default=0.5,
                     help="part loss weights = label frequency^-power (0 = unweighted)")
     ap.add_argument("--data-only", action="store_true", help="build the cache and stop")
+    ap.add_argument("--variety", action="store_true",
+                    help="build the cache from the broadened shape families (objects/variety.py)")
     ap.add_argument("--seed", type=int, default=0)
     a = ap.parse_args(argv)
     torch.set_num_threads(a.threads)
@@ -142,7 +144,8 @@ def main(argv=None) -> int:
     if not cache_path.is_file():
         print(f"building view cache {cache_path} ({a.scenes} scenes)", flush=True)
         info = generate_cache(cache_path, a.scenes, a.seed0, log=lambda s: print(s, flush=True),
-                              time_budget_s=None if a.data_budget_min is None else 60 * a.data_budget_min)
+                              time_budget_s=None if a.data_budget_min is None else 60 * a.data_budget_min,
+                              variety=a.variety)
         info["command"] = _command(argv)
         cache_path.with_suffix(".json").write_text(json.dumps(info, indent=1))
         print(info, flush=True)

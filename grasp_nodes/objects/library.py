@@ -92,7 +92,9 @@ def _mug(p, a: Assembly):
     a.add(tube, "handle", CERAMIC)
 
 
-def _pan(p, a: Assembly):
+def _pan(p, a: Assembly, make_handle=None):
+    """`make_handle(L, w, th, A) -> Prim`: another handle shape along +x of the attachment
+    frame A (variety.py); default the flat bar."""
     rt, h, t, tb = p["radius_top"], p["height"], p["wall"], p["floor"]
     rb = rt - p["flare"]
     n = segments_for(rt, 24, 32)
@@ -104,8 +106,11 @@ def _pan(p, a: Assembly):
     za = h - 0.5 * th - 0.004
     x0 = ro_fn(za) - 0.6 * t
     # box from x0 along +x tilted up by `el` about the attachment point
-    hb = box((L, w, th), (0.5 * L, 0.0, 0.0))
-    hb = hb.transform(compose(affine(None, (x0, 0.0, za)), affine(rot_y(-el))))
+    A = compose(affine(None, (x0, 0.0, za)), affine(rot_y(-el)))
+    if make_handle is None:
+        hb = box((L, w, th), (0.5 * L, 0.0, 0.0)).transform(A)
+    else:
+        hb = make_handle(L, w, th, A)
     hb = hb.cut(cutter).clip_pieces((1.0, 0.0, 0.0), ri_fn(za + 0.5 * th) + 0.3 * t)
     a.add(hb, "handle", PLASTIC)
 
@@ -208,8 +213,8 @@ def _bottle(p, a: Assembly):
     lower = np.array([(0.0, 0.0), (R, 0.0)] + shoulder[:-1] + [(rn, zn), (0.0, zn)])
     neck = np.array([(0.0, zn), (rn, zn), (rn, ztop), (0.0, ztop)])
     a.add(revolve(prof, [lower, neck], n), "body", 400.0)
-    rc = rn + 0.0025
-    cap = cylinder(hc, rc, rc, 20, affine(None, (0.0, 0.0, ztop - 0.006)))
+    rc = rn + p.get("cap_clearance", 0.0025)      # (variety.py widens the cap and tapers it)
+    cap = cylinder(hc, rc, rc * p.get("cap_taper", 1.0), 20, affine(None, (0.0, 0.0, ztop - 0.006)))
     a.add(cap, "cap", PLASTIC)
     p["total_height"] = ztop - 0.006 + hc
 

@@ -28,14 +28,14 @@ def scene_colours() -> tuple[str, ...]:
     return tuple(out)
 
 
-def part_albedo(category: str, part_names, colour: str) -> np.ndarray:
+def part_albedo(category: str, part_names, colour: str, secondary_shade: float = 0.85) -> np.ndarray:
     """(P,3) float32 albedo per part label: the object's colour, secondary parts a little
-    darker, metal parts silver."""
+    darker (x `secondary_shade`, clipped to the colour range), metal parts silver."""
     base = np.array(COLOUR_RGB[colour], dtype=np.float32)
     out = np.empty((len(part_names), 3), dtype=np.float32)
     for i, p in enumerate(part_names):
         if (category, p) in METAL_PARTS:
             out[i] = COLOUR_RGB["silver"]
         else:
-            out[i] = base * (1.0 if i == 0 else 0.85)
+            out[i] = np.minimum(base * (1.0 if i == 0 else secondary_shade), 1.0)
     return out

@@ -142,7 +142,9 @@ def render_frame(scene: Scene, camera: CameraConfig, rng: np.random.Generator | 
         gid = rs.add_triangles(o3d.core.Tensor(v), o3d.core.Tensor(obj.faces.astype(np.uint32)))
         geo_ids.append(gid)
         colour = scene.colours[i] if i < len(scene.colours) else "grey"
-        alb = part_albedo(obj.category, obj.part_names, colour)
+        # the shape-variety instances (objects/variety.py) carry their own shade
+        alb = part_albedo(obj.category, obj.part_names, colour,
+                          float(obj.params.get("secondary_shade", 0.85)))
         albedo_tables.append(alb[obj.face_part])
         part_tables.append(obj.face_part.astype(np.int16))
         inst_tables.append(obj.face_part_instance.astype(np.int16))

@@ -76,7 +76,8 @@ def polygon_gap(a: np.ndarray, b: np.ndarray) -> float:
 
 def compose_scene(seed: int, target: str | None = None, n_objects=(1, 5),
                   cell: CellConfig | None = None, margin: float = 0.01,
-                  max_tries: int = 200, target_object: ObjectInstance | None = None) -> Scene:
+                  max_tries: int = 200, target_object: ObjectInstance | None = None,
+                  variety: bool = False) -> Scene:
     """1..5 objects: `target` (random category when None) first, then distractors of other
     categories; random yaw, footprint centres inside the workspace, footprints inside the
     table and at least `margin` apart, each resting on the table top. A two-handed target
@@ -87,8 +88,13 @@ def compose_scene(seed: int, target: str | None = None, n_objects=(1, 5),
     `target_object`: this instance is the target (its category is the target's; e.g. a
     real-mesh validation object, ``bench real``) instead of a new library instance; the random
     draws are the same, so distractors, colours and placement draws match the procedural scene
-    of the seed."""
+    of the seed.
+    `variety`: every object from ``objects.variety.make_varied_object`` (the broadened shape
+    families, for grounding training data) instead of the benchmark library."""
     cell = cell or load_cell_config()
+    make = make_object
+    if variety:
+        from ..objects.variety import make_varied_object as make
     rng = np.random.default_rng(seed)
     if target_object is not None:
         if target not in (None, target_object.category):
@@ -115,7 +121,7 @@ def compose_scene(seed: int, target: str | None = None, n_objects=(1, 5),
     objects, poses, cols, polys = [], [], [], []
     for k, (cat, col) in enumerate(zip(cats, colours)):
         obj_seed = int(rng.integers(0, 2**31 - 1))   # drawn for a given target too: the same stream
-        obj = target_object if k == 0 and target_object is not None else make_object(cat, obj_seed)
+        obj = target_object if k == 0 and target_object is not None else make(cat, obj_seed)
         fp = obj.footprint()
         placed = False
         for _ in range(max_tries):
