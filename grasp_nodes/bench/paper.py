@@ -326,39 +326,30 @@ def world_variations() -> dict:
     return out
 
 
+#: The shipped planner's config changes that make each ablation method (the rest of a
+#: method's difference, its stages, is in :func:`_method_planner`).
+ABLATION_CONFIG: dict[str, dict] = {
+    "ours_noscreen": dict(screen_single=False),
+    "ours_tight": dict(open_wide=False),          # always the pre-shape, not the commanded opening
+    "ours_noreach": dict(reach_filter=False),     # every candidate goes to IK
+    "ours_nocentre": dict(centre=False),          # not centred on the cloud between the pads
+    "ours_nopairretry": dict(pair_retries=False),  # dual: no new generation when no pair is found
+    "ours_noweight": dict(weight_check=False),    # no weight-aware order (single) / check (dual)
+    "ours_lpweight": dict(weight_model="lp"),     # single: the order by the patches' load factor (LP)
+    "ours_footcom": dict(part_com=False),         # single: the weight at the footprint centroid
+    "ours_roll": dict(roll_variants=True),        # single: the candidates' roll variants added
+    "ours_noroll": dict(roll_variants=False),
+    "ours_complete": dict(complete_body=True),    # single: checks on the revolved-body completion
+    "ours_nocomplete": dict(complete_body=False),  # single: on the cloud as seen
+    "ours_rollcomplete": dict(roll_variants=True, complete_body=True),
+    "ours_nosink": dict(sink=False),              # single: not sunk along the approach
+    "ours_fcfirst": dict(fc_first=True),          # single: force-closed-on-the-cloud first (sessions 2-6)
+}
+
+
 def _method_planner(m: str, base, memo: dict, scene, frame, seed: int):
     """The shipped planner (its config from cell.yaml, the trial's seed) on method ``m``'s stages."""
-    planner = _CTX["planner"].with_config(seed=seed)
-    if m == "ours_noscreen":
-        planner = planner.with_config(screen_single=False)
-    if m == "ours_tight":        # the ablation of the commanded opening: always the pre-shape
-        planner = planner.with_config(open_wide=False)
-    if m == "ours_noreach":      # the ablation of the reach bound: every candidate goes to IK
-        planner = planner.with_config(reach_filter=False)
-    if m == "ours_nocentre":     # the ablation of centring on the cloud between the pads
-        planner = planner.with_config(centre=False)
-    if m == "ours_nopairretry":  # dual: no new generation when the candidates hold no pair
-        planner = planner.with_config(pair_retries=False)
-    if m == "ours_noweight":     # the ablation of the weight-aware order (single) and check (dual)
-        planner = planner.with_config(weight_check=False)
-    if m == "ours_lpweight":     # single: the weight order by the contact patches' load factor (LP)
-        planner = planner.with_config(weight_model="lp")
-    if m == "ours_footcom":      # single: the weight at the cloud's footprint centroid (no part prior)
-        planner = planner.with_config(part_com=False)
-    if m == "ours_roll":         # single: the candidates' roll variants added (grasping.refine)
-        planner = planner.with_config(roll_variants=True)
-    if m == "ours_noroll":       # single: without them
-        planner = planner.with_config(roll_variants=False)
-    if m == "ours_complete":     # single: the checks on the revolved-body completion (grasping.completion)
-        planner = planner.with_config(complete_body=True)
-    if m == "ours_nocomplete":   # single: on the cloud as seen
-        planner = planner.with_config(complete_body=False)
-    if m == "ours_rollcomplete":
-        planner = planner.with_config(roll_variants=True, complete_body=True)
-    if m == "ours_nosink":       # single: the candidates not sunk along their approach (grasping.cloud.sink_on_cloud)
-        planner = planner.with_config(sink=False)
-    if m == "ours_fcfirst":      # single: force-closed-on-the-cloud candidates first (sessions 2-6)
-        planner = planner.with_config(fc_first=True)
+    planner = _CTX["planner"].with_config(seed=seed, **ABLATION_CONFIG.get(m, {}))
     if m in BASELINES and not _baseline(m).available():
         raise RuntimeError(f"baseline {m!r} is not installed: run `make baselines` (docs/baselines.md)")
     kw = dict(generate=_baseline(m).generator(_CTX["gripper"], scene.table_height)) if m in BASELINES else {

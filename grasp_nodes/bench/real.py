@@ -193,7 +193,16 @@ def _trial(mesh_id: str, obj, seed: int) -> dict:
         row[m] = {**o.__dict__, "message": "" if res.ok else str(res.message)[:240]}
         if m == "ours":
             row["ground_on_target"] = _on_target(memo, frame)
+    row["oracle"] = _oracle(scene, mode, part)
     return row
+
+
+def _oracle(scene, mode: str, part: str) -> dict:
+    """The judge's ceiling on this scene: ``bench.oracle.oracle_search`` (the true mesh and
+    part labels, exhaustive sampling, IK, the same judge) on the requested part."""
+    from .oracle import oracle_search
+    r = oracle_search(scene, mode, part)
+    return {"success": bool(r["success"]), "reason": r["reason"], "level": r["level"], "wall_s": r["wall_s"]}
 
 
 # ------------------------------------------------------------------------- aggregation
@@ -218,6 +227,7 @@ def _group(rows: list[dict]) -> dict:
            "ground_on_target": _mean(r["ground_on_target"] for r in rows)}
     for m in METHODS:
         out[m] = {k: s[f"{mode}_{k}_{m}"] for k in ("gsr", "cfr", "part_hit", "lifted", "stages")}
+    out["oracle"] = _mean(r["oracle"]["success"] for r in rows if "oracle" in r)
     return out
 
 
@@ -245,6 +255,14 @@ def summarise(rows: list[dict]) -> dict:
         for m in METHODS:
             for k in ("gsr", "cfr", "part_hit", "lifted", "cfr_executed", "stages", "plan_median_s"):
                 out[f"real_{mode}_{k}_{m}"] = s.get(f"{mode}_{k}_{m}")
+        # the judge's ceiling on the same scenes (bench.oracle), and each method's share of it
+        mine = [r for r in rows if r["mode"] == mode and "oracle" in r]
+        oracle = float(np.mean([r["oracle"]["success"] for r in mine])) if mine else None
+        out[f"real_oracle_{mode}"] = None if oracle is None else round(oracle, 3)
+        out[f"real_oracle_{mode}_reasons"] = dict(Counter(r["oracle"]["reason"] for r in mine).most_common())
+        for m in METHODS:
+            g = float(np.mean([r[m]["success"] for r in mine])) if mine else None
+            out[f"real_{mode}_gsr_ratio_to_oracle_{m}"] = round(g / oracle, 3) if g is not None and oracle else None
     for m in METHODS:
         out[f"real_stages_{m}"] = dict(Counter(r[m]["stage"] for r in rows).most_common())
         out[f"real_plan_median_s_{m}"] = round(float(np.median([r[m]["plan_s"] for r in rows])), 3)
@@ -324,20 +342,23 @@ def markdown_tables(s: dict) -> str:
     for m in METHODS:
         for k in ("gsr", "cfr"):
             L.append(f"| {k.upper()} {m} | | {s[f'real_single_{k}_{m}']:.3f} | {s[f'real_dual_{k}_{m}']:.3f} |")
+    if s.get("real_oracle_single") is not None or s.get("real_oracle_dual") is not None:
+        L.append(f"| oracle (the judge's ceiling) | | {f(s.get('real_oracle_single'))} | {f(s.get('real_oracle_dual'))} |")
     L.append("| plan median s, " + " / ".join(METHODS) + " | " + " / ".join(f(s[f"real_plan_median_s_{m}"]) for m in METHODS)
              + " | " + " / ".join(f(s[f"real_single_plan_median_s_{m}"]) for m in METHODS) + " | "
              + " / ".join(f(s[f"real_dual_plan_median_s_{m}"]) for m in METHODS) + " |")
     L += ["", "Per category:", "",
-          "| category | mode | scenes | category acc. | part IoU | " + " | ".join(f"GSR / CFR {m}" for m in METHODS) + " |",
-          "|---" * (5 + len(METHODS)) + "|"]
+          "| category | mode | scenes | category acc. | part IoU | " + " | ".join(f"GSR / CFR {m}" for m in METHODS)
+          + " | oracle |", "|---" * (6 + len(METHODS)) + "|"]
     for c, g in s["real_per_category"].items():
         L.append(f"| {c} | {g['mode']} | {g['n']} | {f(g['category_accuracy'])} | {f(g['part_iou'])} | "
-                 + " | ".join(f"{f(g[m]['gsr'])} / {f(g[m]['cfr'])}" for m in METHODS) + " |")
+                 + " | ".join(f"{f(g[m]['gsr'])} / {f(g[m]['cfr'])}" for m in METHODS) + f" | {f(g.get('oracle'))} |")
     L += ["", "Per mesh (GSR and the stage of every scene):", "",
-          "| mesh | category | category acc. | part IoU | on target | GSR " + " / ".join(METHODS) + " | "
-          + " | ".join(f"stages {m}" for m in METHODS) + " |", "|---" * (5 + len(METHODS)) + "|"]
+          "| mesh | category | category acc. | part IoU | on target | GSR " + " / ".join(METHODS) + " | oracle | "
+          + " | ".join(f"stages {m}" for m in METHODS) + " |", "|---" * (6 + len(METHODS)) + "|"]
     for mid, g in s["real_per_mesh"].items():
         L.append(f"| {mid} | {g['category']} | {f(g['category_accuracy'])} | {f(g['part_iou'])} | "
-                 f"{f(g['ground_on_target'])} | " + " / ".join(f(g[m]["gsr"]) for m in METHODS) + " | "
+                 f"{f(g['ground_on_target'])} | " + " / ".join(f(g[m]["gsr"]) for m in METHODS)
+                 + f" | {f(g.get('oracle'))} | "
                  + " | ".join(stages(g[m]["stages"]) for m in METHODS) + " |")
     return "\n".join(L) + "\n"

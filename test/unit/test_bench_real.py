@@ -179,8 +179,8 @@ def _o(stage, cfr=False, part_hit=False, plan_s=1.0):
             "stage": stage, "plan_s": plan_s, "message": ""}
 
 
-def _row(mesh, cat, mode, pred, inter, union, ours, gt, on_target=1.0):
-    return {"mesh": mesh, "category": cat, "seed": 0, "mode": mode, "text": "", "part": "", "parsed_object": cat,
+def _row(mesh, cat, mode, pred, inter, union, ours, gt, on_target=1.0, oracle=True):
+    return {"oracle": {"success": oracle, "reason": "ok" if oracle else "dropped", "level": 0, "wall_s": 1.0},"mesh": mesh, "category": cat, "seed": 0, "mode": mode, "text": "", "part": "", "parsed_object": cat,
             "n_objects": 3, "segmented": bool(pred), "predicted_category": pred, "part_inter": inter,
             "part_union": union, "ground_on_target": on_target, "ours": ours, "ours_gt": gt,
             "part_confidence": round(0.5 + inter / 200, 3) if union else None}
@@ -190,7 +190,8 @@ def _rows():
     return [
         _row("mugA", "mug", "single", "mug", 50, 100, _o("ok", plan_s=0.5), _o("sim:dropped", cfr=True, part_hit=True)),
         _row("mugB", "mug", "single", "bowl", 30, 100, _o("ground", plan_s=0.0), _o("ok", plan_s=2.0), None),
-        _row("bowlA", "bowl", "single", "", 0, 0, _o("sim:no_contact", cfr=True, plan_s=3.0), _o("generate")),
+        _row("bowlA", "bowl", "single", "", 0, 0, _o("sim:no_contact", cfr=True, plan_s=3.0), _o("generate"),
+             oracle=False),
         _row("trayA", "tray", "dual", "basin", 10, 40, _o("ground", plan_s=0.0), _o("sim:slipped", True, True)),
         _row("trayA", "tray", "dual", "tray", 30, 40, _o("ok", plan_s=4.0), _o("ok")),
     ]
@@ -214,6 +215,10 @@ def test_summarise_hand_made_rows():
     assert s["real_dual_gsr_ours"] == 0.5 and s["real_dual_cfr_ours"] == 0.5
     assert s["real_dual_gsr_ours_gt"] == 0.5 and s["real_dual_cfr_ours_gt"] == 1.0
     assert s["real_dual_part_hit_ours_gt"] == 1.0 and s["real_dual_lifted_ours_gt"] == 0.5
+    # the oracle: every scene but the bowl's; the ratio is the GSR over it
+    assert s["real_oracle_single"] == 0.667 and s["real_oracle_dual"] == 1.0
+    assert s["real_oracle_single_reasons"] == {"ok": 2, "dropped": 1}
+    assert s["real_single_gsr_ratio_to_oracle_ours"] == 0.5 and s["real_dual_gsr_ratio_to_oracle_ours"] == 0.5
     assert s["real_stages_ours"] == {"ok": 2, "ground": 2, "sim:no_contact": 1}
     assert s["real_stages_ours_gt"] == {"ok": 2, "sim:dropped": 1, "generate": 1, "sim:slipped": 1}
     assert s["real_single_stages_ours"] == {"ok": 1, "ground": 1, "sim:no_contact": 1}
@@ -225,6 +230,7 @@ def test_summarise_hand_made_rows():
     assert pc["bowl"]["part_iou"] is None and pc["bowl"]["segmented"] == 0.0
     assert pc["bowl"]["ours"]["stages"] == {"sim:no_contact": 1} and pc["bowl"]["ours"]["cfr"] == 1.0
     assert pc["tray"]["mode"] == "dual" and pc["tray"]["ours"]["gsr"] == 0.5 and pc["tray"]["ours_gt"]["cfr"] == 1.0
+    assert pc["bowl"]["oracle"] == 0.0 and pc["mug"]["oracle"] == 1.0
     pm = s["real_per_mesh"]
     assert list(pm) == ["mugA", "mugB", "bowlA", "trayA"]
     assert pm["trayA"]["n"] == 2 and pm["trayA"]["category"] == "tray" and pm["trayA"]["part_iou"] == 0.5
@@ -244,7 +250,8 @@ def test_missing_cache_is_a_clear_error(tmp_path):
 def test_markdown_tables_carry_every_category_and_mesh():
     md = real.markdown_tables(real.summarise(_rows()))
     assert "| GSR ours | | 0.333 | 0.500 |" in md
-    assert "| tray | dual | 2 | 0.50 | 0.50 | 0.50 / 0.50 | 0.50 / 1.00 |" in md
+    assert "| tray | dual | 2 | 0.50 | 0.50 | 0.50 / 0.50 | 0.50 / 1.00 | 1.00 |" in md
+    assert "| oracle (the judge's ceiling) | | 0.67 | 1.00 |" in md
     for mesh in ("mugA", "mugB", "bowlA", "trayA"):
         assert f"| {mesh} |" in md
     assert "sim:no_contact 1" in md
