@@ -103,6 +103,10 @@ class Outcome:
     lifted: bool = False         # lifted and held, wherever the fingers are
     cfr: bool = False
     part_hit: bool = False
+    # diagnostic, not the success rule: every finger of every gripper touches the requested
+    # part in the physics at the end of the squeeze (the judge's finger_parts); part_hit is the
+    # rule's 4 x 4 ray grid from the open jaw (docs/judge.md, "Open question")
+    part_contact: bool = False
     stage: str = "ok"            # where it failed ("ok" on success)
     plan_s: float = 0.0
 
@@ -270,10 +274,12 @@ def fps_knn_regions(points: np.ndarray, k: int = 64, seed: int = 0) -> list[np.n
 
 
 # ------------------------------------------------------------------------- execution
-def _execute(scene, grasps, part_name) -> tuple[bool, bool, str]:
-    """(cfr, part_hit, sim reason) of the executed grasp(s) in the target's object frame: each
-    jaw pre-shaped to the plan's grasp width (the opening the plan commands before closing),
-    checked for collision at that opening and run in the judge with it."""
+def _execute(scene, grasps, part_name) -> tuple[bool, bool, str, bool]:
+    """(cfr, part_hit, sim reason, part_contact) of the executed grasp(s) in the target's object
+    frame: each jaw pre-shaped to the plan's grasp width (the opening the plan commands before
+    closing), checked for collision at that opening and run in the judge with it.
+    ``part_contact``: every finger touched the part (the whole object when none is named) in
+    the physics at the end of the squeeze."""
     from ..grasping.collision import check_collision_batch, gripper_gripper_collision, object_bvh
     from ..grasping.contacts import close_fingers_batch, part_hit
     from ..grasping.mesh import mesh_from_object
@@ -290,7 +296,11 @@ def _execute(scene, grasps, part_name) -> tuple[bool, bool, str]:
         hit = part_name in obj.part_names and all(part_hit(c, obj.part_names.index(part_name)) for c in contacts)
     else:             # the whole object: both fingers of every gripper on it
         hit = all(c.both for c in contacts)
-    return bool(cfr), bool(hit), _sim_reason(scene, P, W)
+    r = _sim_result(scene, P, W)
+    hands = [r.finger_parts] if len(P) == 1 else list(r.finger_parts)
+    want = obj.part_names.index(part_name) if part_name in obj.part_names else None
+    touch = all(len(f) > 0 and (want is None or want in f) for h in hands for f in h) if hands else False
+    return bool(cfr), bool(hit), r.reason, bool(touch)
 
 
 def _in_object_frame(scene, grasps):
@@ -302,14 +312,19 @@ def _in_object_frame(scene, grasps):
     return scene.objects[0], P, np.clip([w for _, w in grasps], g.min_width, g.max_width)
 
 
-def _sim_reason(scene, P, W, cfg=None) -> str:
-    """The judge's outcome of object-frame grasp(s) P with openings W, at the scene's trial seed."""
+def _sim_result(scene, P, W, cfg=None):
+    """The judge's TrialResult / DualTrialResult of object-frame grasp(s) P with openings W, at
+    the scene's trial seed."""
     from ..physics.mujoco_trial import run_dual_trial, run_trial
     g = _CTX["gripper"]
     obj, seed = scene.objects[0], int(scene.seed) % 100000
-    r = (run_trial(obj, P[0], g, seed=seed, width=W[0], cfg=cfg) if len(P) == 1
-         else run_dual_trial(obj, P[0], P[1], g, seed=seed, widths=W, cfg=cfg))
-    return r.reason
+    return (run_trial(obj, P[0], g, seed=seed, width=W[0], cfg=cfg) if len(P) == 1
+            else run_dual_trial(obj, P[0], P[1], g, seed=seed, widths=W, cfg=cfg))
+
+
+def _sim_reason(scene, P, W, cfg=None) -> str:
+    """The judge's outcome (reason) of :func:`_sim_result`."""
+    return _sim_result(scene, P, W, cfg).reason
 
 
 def world_variations() -> dict:
@@ -371,7 +386,7 @@ def run_method(m: str, base, memo: dict, scene, frame, seed: int, text: str):
         o.stage = res.failed_stage
         return res, o
     part_name = (res.parsed.parts[0] if res.parsed.parts else None) or ""
-    o.cfr, o.part_hit, reason = _execute(scene, [(g.pose, g.width) for g in res.grasps], part_name)
+    o.cfr, o.part_hit, reason, o.part_contact = _execute(scene, [(g.pose, g.width) for g in res.grasps], part_name)
     o.lifted = reason == "ok"
     o.success = o.lifted and o.part_hit
     o.stage = "ok" if o.success else ("off_part" if o.lifted else f"sim:{reason}")
@@ -471,6 +486,10 @@ def summarise(trials: list[dict], single_methods=None, dual_methods=None) -> dic
             for key in ("success", "lifted", "cfr", "part_hit"):
                 name = "gsr" if key == "success" else key
                 out[f"{mode}_{name}_{m}"] = round(float(np.mean([t[m][key] for t in rows])), 3)
+            if all("part_contact" in t[m] for t in rows):   # the diagnostic (Outcome.part_contact)
+                out[f"{mode}_part_contact_{m}"] = round(float(np.mean([t[m]["part_contact"] for t in rows])), 3)
+                out[f"{mode}_gsr_by_part_contact_{m}"] = round(float(np.mean(
+                    [t[m]["lifted"] and t[m]["part_contact"] for t in rows])), 3)
             planned = [t[m] for t in rows if not t[m]["stage"] in ("parse", "ground", "generate", "select", "ik")]
             out[f"{mode}_cfr_executed_{m}"] = round(float(np.mean([p["cfr"] for p in planned])), 3) if planned else None
             stages: dict = {}

@@ -126,6 +126,9 @@ class TrialResult:
     lift_m: float = 0.0      # object COM rise at the end, m
     start_penetration_m: float = 0.0   # deepest gripper contact (object or table) at the start
     rot_drift_rad: float = 0.0         # object rotation in the hand frame, rad (inf when dropped)
+    # the object's part labels (indices into its part_names) each finger (positive, negative)
+    # touches in the physics at the end of the squeeze, the moment of the grasp (empty: none)
+    finger_parts: tuple = ((), ())
 
     @property
     def reason_code(self) -> int:
@@ -144,6 +147,7 @@ class DualTrialResult:
     lift_m: float = 0.0
     start_penetration_m: float = 0.0   # deepest contact of either gripper at the start
     rot_drift_rad: float = 0.0         # object rotation in hand a's frame, rad
+    finger_parts: tuple = ()           # per hand (a, b), as TrialResult.finger_parts
 
     @property
     def reason_code(self) -> int:
@@ -154,11 +158,13 @@ def _fmt(a) -> str:
     return " ".join(f"{float(x):.9g}" for x in np.ravel(a))
 
 
-def _valid_pieces(obj) -> list[np.ndarray]:
+def _valid_pieces(obj, return_index: bool = False):
+    """The object's convex pieces MuJoCo can compile (flat slivers dropped); with
+    ``return_index`` also the index of each in ``obj.convex_pieces``."""
     pieces = getattr(obj, "convex_pieces", None)
     if pieces is None or len(pieces) == 0:
         raise ValueError("object has no convex_pieces for the physics model")
-    out = []
+    out, index = [], []
     for i, p in enumerate(pieces):
         p = np.asarray(p, float)
         if p.ndim != 2 or p.shape[1] != 3 or len(p) < 4:
@@ -171,9 +177,10 @@ def _valid_pieces(obj) -> list[np.ndarray]:
             vol = 0.0
         if vol > 1e-10:          # flat slivers add nothing and break MuJoCo's mesh compiler
             out.append(p)
+            index.append(i)
     if not out:
         raise ValueError("all convex pieces are degenerate (zero volume)")
-    return out
+    return (out, index) if return_index else out
 
 
 def _mass_props(obj):
@@ -439,6 +446,8 @@ class _TrialScene:
         self.hands = [_HandIds.find(m, x) for x in _hand_suffixes(self.n_hands)]
         self._gripper_bodies = frozenset().union(*(h.bodies for h in self.hands))
         self._pen0 = 0.0
+        self.geom_part: dict = {}       # object geom id -> part label (set by _compile)
+        self._squeeze_parts: list = [((), ()) for _ in self.hands]
 
     # ---------------------------------------------------------------------------------
     def hand_contacts(self) -> list[tuple[bool, bool]]:
@@ -455,6 +464,21 @@ class _TrialScene:
                         if other in h.finger_geoms[k]:
                             t[k] = True
         return [(t[0], t[1]) for t in touch]
+
+    def finger_parts(self) -> list[tuple[tuple, tuple]]:
+        """Per hand, the part labels its (positive, negative) finger touches now (sorted)."""
+        d = self.data
+        parts = [[set(), set()] for _ in self.hands]
+        for i in range(d.ncon):
+            c = d.contact[i]
+            a, b = int(c.geom1), int(c.geom2)
+            if a in self.geom_part or b in self.geom_part:
+                obj, other = (a, b) if a in self.geom_part else (b, a)
+                for h, ps in zip(self.hands, parts):
+                    for k in (0, 1):
+                        if other in h.finger_geoms[k]:
+                            ps[k].add(self.geom_part[obj])
+        return [(tuple(sorted(p[0])), tuple(sorted(p[1]))) for p in parts]
 
     def gripper_penetration(self) -> float:
         """Deepest penetration (m, >= 0) of any gripper geom into the object or the table."""
@@ -530,6 +554,7 @@ class _TrialScene:
         rot_axis[2] = 0.0
         rot_axis /= max(np.linalg.norm(rot_axis), 1e-9)
         mujoco.mj_resetData(m, d)
+        self._squeeze_parts = [((), ()) for _ in self.hands]
         Rs = [np.asarray(T, float)[:3, :3].copy() for T in poses]
         P0 = np.array([np.asarray(T, float)[:3, 3] for T in poses])
         qs = [_mat2quat(R) for R in Rs]
@@ -563,6 +588,7 @@ class _TrialScene:
         P0 = np.array([d.mocap_pos[h.mocap] for h in self.hands])
         if not np.all(np.isfinite(d.qpos)):
             return "unstable", none, math.inf, math.inf, 0.0
+        self._squeeze_parts = self.finger_parts()
         if not any(any(t) for t in self.hand_contacts()):
             return "no_contact", none, math.inf, math.inf, 0.0
         ref = [self.object_pose_in_hand(k) for k in range(len(self.hands))]
@@ -654,7 +680,8 @@ class TrialModel(_TrialScene):
         """One trial; ``width``: the commanded opening before closing (None: fully open)."""
         T = check_pose(T_obj_grasp, "T_obj_grasp")
         reason, touches, drift, rot, lift = self._simulate([T], seed, [width])
-        return TrialResult(reason == "ok", all(touches[0]), drift, reason, lift, self._pen0, rot)
+        return TrialResult(reason == "ok", all(touches[0]), drift, reason, lift, self._pen0, rot,
+                           self._squeeze_parts[0])
 
 
 @dataclass
@@ -669,7 +696,7 @@ class DualTrialModel(_TrialScene):
         Tb = check_pose(T_obj_grasp_b, "T_obj_grasp_b")
         reason, touches, drift, rot, lift = self._simulate([Ta, Tb], seed, widths)
         return DualTrialResult(reason == "ok", reason, all(touches[0]), all(touches[1]), drift,
-                               lift, self._pen0, rot)
+                               lift, self._pen0, rot, tuple(self._squeeze_parts))
 
 
 def _compile(obj, gripper: GripperModel, cfg: TrialConfig | None, cls):
@@ -682,7 +709,15 @@ def _compile(obj, gripper: GripperModel, cfg: TrialConfig | None, cls):
         model = mujoco.MjModel.from_xml_string(xml)
     except ValueError as e:
         raise ValueError(f"MuJoCo could not compile the trial scene: {e}") from e
-    return cls(model, mujoco.MjData(model), gripper, cfg, xml)
+    scene = cls(model, mujoco.MjData(model), gripper, cfg, xml)
+    # object geom "obj{k}" is the k-th valid piece; its part is that piece's label
+    _, index = _valid_pieces(obj, return_index=True)
+    labels = getattr(obj, "convex_piece_part", None)
+    if labels is not None and len(labels) == len(obj.convex_pieces):
+        for k, i in enumerate(index):
+            gid = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_GEOM, f"obj{k}")
+            scene.geom_part[int(gid)] = int(labels[i])
+    return scene
 
 
 def build_trial_model(obj, gripper: GripperModel, cfg: TrialConfig | None = None) -> TrialModel:

@@ -54,6 +54,18 @@ def test_summary_rates_stages_and_tables():
     # a subset of methods (bench ablations) summarises only those
     sub = summarise(rows, ("ours", "ours_noreach"), ("ours",))
     assert "single_gsr_ours_noreach" in sub and "single_gsr_antipodal" not in sub and "dual_gsr_fps_knn" not in sub
+    # rows without the physical contact diagnostic give no such key; with it, the rate and the
+    # GSR the contact rule would give (lifted and every finger on the part in the physics)
+    assert "single_part_contact_ours" not in s
+    for r, touch in zip(rows[:3], (True, True, False)):
+        for m in r:
+            if isinstance(r[m], dict):
+                r[m]["part_contact"] = touch
+    s = summarise(rows)
+    assert s["single_part_contact_ours"] == round(2 / 3, 3)
+    assert s["single_gsr_by_part_contact_ours"] == round(2 / 3, 3)     # the off_part mug touched the part
+    assert s["single_gsr_by_part_contact_antipodal"] == 0.0   # lifted only on the knife, which it did not touch
+    assert "dual_part_contact_ours" not in s
 
 
 def test_summary_reports_the_oracle_ceiling_and_each_methods_ratio_to_it():

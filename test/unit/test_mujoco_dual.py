@@ -102,6 +102,9 @@ def test_deterministic_for_a_seed(gripper, basin, rim_pair):
     assert a == b
     assert build_dual_trial_model(basin, gripper).run(*rim_pair, seed=3) == a
     assert a.reason in REASONS and a.reason_code == REASONS.index(a.reason)
+    # each hand's fingers touched the rim (label 1) at the end of the squeeze, in the physics
+    rim = basin.part_names.index("rim")
+    assert len(a.finger_parts) == 2 and all(rim in f for h in a.finger_parts for f in h), a.finger_parts
 
 
 def test_nan_pose_raises(gripper, bottle):

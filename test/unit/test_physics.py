@@ -53,6 +53,18 @@ def test_handle_grasp_succeeds_and_part_is_hit(gripper):
     assert r.success, r
 
 
+def test_finger_parts_name_what_each_finger_touches_in_the_physics(gripper, box):
+    mug = mug_like_object()
+    xg = 0.035 + 0.045 - 0.01
+    r = run_trial(mug, pose([0, 1, 0], [-1, 0, 0], [xg, 0, 0.045]), gripper, seed=0)
+    assert r.finger_parts == ((1,), (1,))            # both pads on the handle (label 1)
+    # a top-down pinch across the body, away from the handle: both fingers on the body only
+    r = run_trial(mug, pose([0, 1, 0], [0, 0, -1], [-0.01, 0, 0.09]), gripper, seed=0)
+    assert r.finger_parts == ((0,), (0,)), r
+    r = run_trial(box, pose([1, 0, 0], [0, 0, -1], [0, 0, 0.3]), gripper, seed=0)
+    assert r.finger_parts == ((), ())
+
+
 def test_free_space_grasp_fails(gripper, box):
     r = run_trial(box, pose([1, 0, 0], [0, 0, -1], [0, 0, 0.3]), gripper, seed=0)
     assert not r.success and r.reason == "no_contact" and not r.both_contact
