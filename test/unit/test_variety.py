@@ -78,3 +78,21 @@ def test_secondary_shade_reaches_the_albedo():
     np.testing.assert_allclose(same[1], same[0])
     bright = part_albedo("mug", ("body", "handle"), "white", 1.2)
     assert bright.max() <= 1.0
+
+
+def test_grounding_training_cache_from_the_variety(tmp_path):
+    from grasp_nodes.grounding.data import ViewCache, generate_cache
+    from grasp_nodes.grounding.model import part_space
+    info = generate_cache(tmp_path / "v.npz", 4, seed0=200000, log=lambda s: None, variety=True)
+    assert info["variety"] is True and info["samples"] >= 3
+    cache = ViewCache(tmp_path / "v.npz")
+    assert len(cache) == info["samples"]
+    n_labels = len(part_space(load_vocabulary()))
+    for i in range(len(cache)):
+        pts, cols, lab, *_ = cache.get(i)
+        assert len(pts) == len(cols) == len(lab) > 0
+        assert lab.min() >= 0 and lab.max() < n_labels
+    tr, va = cache.split()
+    assert len(tr) + len(va) == len(cache)
+    plain = generate_cache(tmp_path / "p.npz", 2, seed0=200000, log=lambda s: None)
+    assert plain["variety"] is False
