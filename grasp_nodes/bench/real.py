@@ -199,9 +199,12 @@ def _trial(mesh_id: str, obj, seed: int) -> dict:
 
 def _oracle(scene, mode: str, part: str) -> dict:
     """The judge's ceiling on this scene: ``bench.oracle.oracle_search`` (the true mesh and
-    part labels, exhaustive sampling, IK, the same judge) on the requested part."""
-    from .oracle import oracle_search
-    r = oracle_search(scene, mode, part)
+    part labels, antipodal sampling, IK, the same judge) on the requested part, with the first
+    step of its search ladder only (2048 samples, 256 IK attempts, 32 trials): the full ladder
+    took up to 6 min on one real bowl scene (42 k faces, no grasp holds), so here the oracle
+    is a lower bound of the ceiling, as ``bench paper``'s was in sessions 4-7."""
+    from .oracle import SEARCH_LADDER, oracle_search
+    r = oracle_search(scene, mode, part, ladder=SEARCH_LADDER[:1])
     return {"success": bool(r["success"]), "reason": r["reason"], "level": r["level"], "wall_s": r["wall_s"]}
 
 
