@@ -215,7 +215,7 @@ def run(node_factory: Callable[[], Node], multithreaded: bool | int = False, aft
     faulthandler.register(signal.SIGUSR1, all_threads=True)
     enforce_weights_only()     # no torch.load in a node process unpickles code (grasp_nodes.checkpoints)
     rclpy.init(args=args)
-    node = None
+    node = executor = None
     code = 0
     try:
         try:
@@ -245,6 +245,12 @@ def run(node_factory: Callable[[], Node], multithreaded: bool | int = False, aft
         else:
             code = getattr(node, "exit_code", 0)
     finally:
+        if executor is not None:
+            # stop the executor (its worker threads and the tasks it has taken) before the node
+            # is destroyed: a service destroyed while the executor still held its handle blocked
+            # in destroy_when_not_in_use until bringup SIGKILLed the generator (fresh-clone CI
+            # run, session 10; faulthandler stack: rclpy service.destroy <- destroy_node)
+            executor.shutdown(timeout_sec=2.0)
         if node is not None:
             close = getattr(node, "close", None)
             if close is not None:
