@@ -450,34 +450,32 @@ class _TrialScene:
         self._squeeze_parts: list = [((), ()) for _ in self.hands]
 
     # ---------------------------------------------------------------------------------
-    def hand_contacts(self) -> list[tuple[bool, bool]]:
-        """Per hand, whether its (positive, negative) finger touches the object."""
+    def _finger_object_contacts(self):
+        """(hand index, finger 0 | 1, object geom) of every current finger-object contact."""
         d = self.data
-        touch = [[False, False] for _ in self.hands]
         for i in range(d.ncon):
             c = d.contact[i]
             a, b = int(c.geom1), int(c.geom2)
             if a in self.obj_geoms or b in self.obj_geoms:
-                other = b if a in self.obj_geoms else a
-                for h, t in zip(self.hands, touch):
+                obj, other = (a, b) if a in self.obj_geoms else (b, a)
+                for n, h in enumerate(self.hands):
                     for k in (0, 1):
                         if other in h.finger_geoms[k]:
-                            t[k] = True
+                            yield n, k, obj
+
+    def hand_contacts(self) -> list[tuple[bool, bool]]:
+        """Per hand, whether its (positive, negative) finger touches the object."""
+        touch = [[False, False] for _ in self.hands]
+        for n, k, _ in self._finger_object_contacts():
+            touch[n][k] = True
         return [(t[0], t[1]) for t in touch]
 
     def finger_parts(self) -> list[tuple[tuple, tuple]]:
         """Per hand, the part labels its (positive, negative) finger touches now (sorted)."""
-        d = self.data
         parts = [[set(), set()] for _ in self.hands]
-        for i in range(d.ncon):
-            c = d.contact[i]
-            a, b = int(c.geom1), int(c.geom2)
-            if a in self.geom_part or b in self.geom_part:
-                obj, other = (a, b) if a in self.geom_part else (b, a)
-                for h, ps in zip(self.hands, parts):
-                    for k in (0, 1):
-                        if other in h.finger_geoms[k]:
-                            ps[k].add(self.geom_part[obj])
+        for n, k, obj in self._finger_object_contacts():
+            if obj in self.geom_part:
+                parts[n][k].add(self.geom_part[obj])
         return [(tuple(sorted(p[0])), tuple(sorted(p[1]))) for p in parts]
 
     def gripper_penetration(self) -> float:
