@@ -191,9 +191,17 @@ CENTRE_MAX_SHIFT = 0.006      # m, the most a grasp is moved along its closing a
 CENTRE_MIN_SHIFT = 0.001      # m, offsets below this are left alone
 
 
-def centre_on_cloud(poses, widths, cloud, gripper, table_z: float | None = None):
+#: With a part cloud, a grasp is centred on the part's points between its pads when it has at
+#: least this many of them (else on all the points there).
+CENTRE_MIN_PART_POINTS = 5
+
+
+def centre_on_cloud(poses, widths, cloud, gripper, table_z: float | None = None, part_cloud=None):
     """(poses, widths): each grasp moved along its closing axis (grasp x) to the middle of the
-    observed points between its pads, with its tight opening recomputed (:func:`grasp_widths`).
+    observed points between its pads (with ``part_cloud``: of the part's points there, when at
+    least :data:`CENTRE_MIN_PART_POINTS`; a mug's body or a pot's lid beside the handle does not
+    pull the grasp off the handle), with its tight opening recomputed on ``cloud``
+    (:func:`grasp_widths`).
 
     The fingers of Baxter's gripper close symmetrically: on a grasp whose centre is off the
     part's middle one finger touches first and pushes the object (or, on a thin handle, the
@@ -207,8 +215,14 @@ def centre_on_cloud(poses, widths, cloud, gripper, table_z: float | None = None)
         return P, w
     shift = np.zeros(len(P))
     tree = cloud_index(cloud)[0]
+    part = None if part_cloud is None or not len(part_cloud) else np.asarray(part_cloud, float).reshape(-1, 3)
+    ptree = None if part is None else cloud_index(part)[0]
     for i, T in enumerate(P):
         Q, idx = _pad_slab(cloud, gripper, T, w[i], tree)
+        if part is not None:
+            Qp, ip = _pad_slab(part, gripper, T, w[i], ptree)
+            if len(ip) >= CENTRE_MIN_PART_POINTS:
+                Q, idx = Qp, ip
         if len(idx):
             shift[i] = 0.5 * (Q[:, 0].min() + Q[:, 0].max())
     move = (np.abs(shift) >= CENTRE_MIN_SHIFT) & (np.abs(shift) <= CENTRE_MAX_SHIFT)

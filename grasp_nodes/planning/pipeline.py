@@ -15,7 +15,8 @@ Every planning decision is written here and only here:
   nothing survived the generator's filters (NO_GRASP); any other failure ends the plan; dual:
   when the first pair selection on the candidates finds no cooperative pair, both arms
   generate again with new seeds (``pair_retries``, ``generate_retries`` times);
-* each candidate is centred on the observed points between its pads (``centre``) and dropped
+* each single-arm candidate is centred on the observed points between its pads (``centre``;
+  dual-arm ones with ``centre_dual``, off) and each candidate is dropped
   when no IK can reach its grasp or pre-grasp (``reach_filter``,
   :mod:`grasp_nodes.kinematics.reach`); an arm left with none retries with a new seed, then
   fails NO_IK (a single-arm task goes on to the other arm);
@@ -99,8 +100,13 @@ class PlannerConfig:
                                       # (0 = any age); a stale or missing camera is NO_DATA
     open_wide: bool = True            # command the full opening where it is collision-free on the
                                       # cloud and table; else (and when False) the tight pre-shape
-    centre: bool = True               # move each grasp along its closing axis to the middle of the
-                                      # observed points between its pads (grasping.cloud.centre_on_cloud)
+    centre: bool = True               # single arm: move each grasp along its closing axis to the middle of
+                                      # the observed points between its pads (grasping.cloud.centre_on_cloud)
+    centre_part: bool = True          # centre on the requested region's points between the pads (when
+                                      # there are some), not on every object point there
+    centre_dual: bool = False         # the same for the dual-arm candidates: off, a pot's thin handle seen
+                                      # from one side has its seen middle off the handle's (docs/
+                                      # kinematics_and_planning.md, "Centring on the cloud")
     pair_retries: bool = True         # dual: no cooperative pair among the candidates (before any
                                       # IK) -> both arms generate again, generate_retries times
     reach_filter: bool = True         # drop the candidates whose grasp or pre-grasp no IK can reach
@@ -337,11 +343,11 @@ class Planner:
             res.timings.append((name, time.monotonic() - t))
 
     def _generate(self, res, dl, grounded: Grounded, jobs: list[tuple[str, int]], seed_offset: int = 0,
-                  cloud=None, sink: bool = False) -> dict:
+                  cloud=None, sink: bool = False, centre: bool = True) -> dict:
         """arm -> ArmCandidates (reachable-first), retrying with new seeds on NO_GRASP
-        (``seed + seed_offset + attempt``); centred (and with ``sink`` sunk) and opened on
-        ``cloud`` (default: the grounded object cloud; single arm: the completed one,
-        :meth:`_check_cloud`)."""
+        (``seed + seed_offset + attempt``); with ``centre`` centred (with ``sink`` sunk) and
+        opened on ``cloud`` (default: the grounded object cloud; the planner passes the
+        completed one, :meth:`_check_cloud`)."""
         cloud = grounded.object_points if cloud is None else cloud
         out: dict = {}
         errors: dict = {}
@@ -357,8 +363,9 @@ class Planner:
                         continue
                     errors[arm] = e
                     return
-                if len(c) and self.cfg.centre:
-                    P, W = centre_on_cloud(c.poses, c.widths, cloud, self.gripper, self.cfg.table_z)
+                if len(c) and centre:
+                    P, W = centre_on_cloud(c.poses, c.widths, cloud, self.gripper, self.cfg.table_z,
+                                           part_cloud=_region(grounded, region) if self.cfg.centre_part else None)
                     c = replace(c, poses=P, widths=W)
                 if len(c) and sink:
                     P, W, _ = sink_on_cloud(c.poses, c.widths, cloud, self.gripper, self.cfg.table_z,
@@ -423,7 +430,8 @@ class Planner:
         cloud = self._stage(res, "complete", "ground", dl, lambda: self._check_cloud(grounded))
         for arm in self._single_arm_order(parsed, grounded):
             try:
-                cands = self._generate(res, dl, grounded, [(arm, 0)], cloud=cloud, sink=self.cfg.sink)[arm]
+                cands = self._generate(res, dl, grounded, [(arm, 0)], cloud=cloud, sink=self.cfg.sink,
+                                       centre=self.cfg.centre)[arm]
             except _StageError as e:
                 if e.err.status != Status.NO_IK:       # out of this arm's reach: the other may reach
                     raise
@@ -513,7 +521,7 @@ class Planner:
             # no cooperative pair among these candidates (before any IK): generate both arms
             # again with new seeds, as a generation that ends NO_GRASP is retried
             cands = self._generate(res, dl, grounded, [("left", li), ("right", ri)], seed_offset=k * rounds,
-                                   cloud=cloud)
+                                   cloud=cloud, centre=self.cfg.centre_dual)
             try:
                 return self._pair_and_solve(res, dl, checked, cands["left"], cands["right"])
             except _NoPair as e:

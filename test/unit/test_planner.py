@@ -422,6 +422,33 @@ def test_single_arm_candidates_are_sunk_on_the_checked_cloud_and_dual_ones_never
     assert Planner(cfg, st, G).plan("x").ok and calls == []
 
 
+@pytest.mark.parametrize("centre,centre_dual", [(True, False), (False, True)])
+def test_centring_runs_on_the_modes_the_config_names(monkeypatch, centre, centre_dual):
+    # single-arm candidates are centred with ``centre``; dual-arm ones only with ``centre_dual``
+    # (shipped off: a thin handle seen from one side has its seen middle off the handle's)
+    import grasp_nodes.planning.pipeline as pipeline
+    calls = []
+
+    def logged(P, W, cloud, gripper, table_z, part_cloud=None):
+        calls.append(len(P))
+        Q = np.array(P)
+        Q[:, 0, 3] += 0.002
+        return Q, np.asarray(W)
+    monkeypatch.setattr(pipeline, "centre_on_cloud", logged)
+    g = _revolved_grounded()
+    cfg = replace(CFG, centre=centre, centre_dual=centre_dual, sink=False, reach_filter=False, open_wide=False)
+    st = Scripted(single(), Grounded(g.object_points, g.region_points[:1]), gen=lambda a, r, s: cands(3),
+                  ik=lambda a, T: True)
+    res = Planner(cfg, st, G).plan("x")
+    assert res.ok and calls == ([3] if centre else [])
+    assert res.grasps[0].pose[0, 3] == pytest.approx(0.6 + (0.002 if centre else 0.0))
+    calls.clear()
+    st = Scripted(dual(), g, gen=lambda a, r, s: cands(2, y=0.07 if a == "left" else -0.07), ik=lambda a, T: True)
+    res = Planner(cfg, st, G).plan("x")
+    assert res.ok and calls == ([2, 2] if centre_dual else [])
+    assert res.grasps[0].pose[0, 3] == pytest.approx(0.6 + (0.002 if centre_dual else 0.0))
+
+
 def test_success_message_reports_the_plans_wall_time_not_the_sum_of_concurrent_stages():
     class Concurrent(Scripted):
         parallel_generation = True

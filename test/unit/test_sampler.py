@@ -246,6 +246,28 @@ def test_centring_moves_the_grasp_to_the_middle_of_the_points_between_the_pads()
     assert np.array_equal(centre_on_cloud(np.eye(4)[None], [g.max_width], far, g)[0][0], np.eye(4))
 
 
+def test_centring_on_the_part_ignores_the_other_points_between_the_pads():
+    """A 10 mm handle centred on the grasp with a body wall 5 mm thick beside it inside the
+    pads: on every point the grasp moves 4 mm towards the wall (off the handle); on the
+    part's points it stays; with too few part points between the pads it centres on all."""
+    from grasp_nodes.grasping.cloud import CENTRE_MIN_PART_POINTS, centre_on_cloud
+    g = load_gripper("baxter_electric")
+    handle, wall = _bar(-0.005, 0.005), _bar(0.008, 0.013, seed=1)
+    cloud = np.r_[handle, wall]
+    P, _ = centre_on_cloud(np.eye(4)[None], [g.max_width], cloud, g)
+    assert P[0, 0, 3] == pytest.approx(0.004, abs=5e-4)
+    P, W = centre_on_cloud(np.eye(4)[None], [g.max_width], cloud, g, part_cloud=handle)
+    assert np.array_equal(P[0], np.eye(4)) and W[0] == g.max_width
+    few = handle[:CENTRE_MIN_PART_POINTS - 1]
+    P, _ = centre_on_cloud(np.eye(4)[None], [g.max_width], cloud, g, part_cloud=few)
+    assert P[0, 0, 3] == pytest.approx(0.004, abs=5e-4)
+    # the part's middle, when the grasp is off it: moved onto the handle, the wall left aside
+    T = np.eye(4)
+    T[0, 3] = -0.003
+    P, _ = centre_on_cloud(T[None], [g.max_width], cloud, g, part_cloud=handle)
+    assert P[0, 0, 3] == pytest.approx(0.0, abs=5e-4)
+
+
 def test_centring_keeps_a_grasp_whose_moved_gripper_would_collide(monkeypatch):
     from grasp_nodes.grasping.cloud import centre_on_cloud
     g = load_gripper("baxter_electric")
