@@ -2,7 +2,10 @@
 from __future__ import annotations
 
 import faulthandler
+import os
 import signal
+import sys
+import threading
 import traceback
 from dataclasses import replace
 from typing import Any, Callable
@@ -255,6 +258,42 @@ def run(node_factory: Callable[[], Node], multithreaded: bool | int = False, aft
             close = getattr(node, "close", None)
             if close is not None:
                 close()
-            node.destroy_node()
+            if not _returns_within(node.destroy_node, DESTROY_TIMEOUT_S):
+                # rclpy's destroy_node waits in destroy_when_not_in_use while anything still
+                # holds the node's handle (fresh-clone CI, session 11: part_grounding SIGKILLed at
+                # the demo's teardown, its stack there, the executor already shut down). The
+                # node's own work is done (close() ran): say so, dump the stacks to the log and
+                # end with the node's exit code instead of waiting for bringup's SIGKILL
+                sys.stderr.write(f"destroy_node did not return within {DESTROY_TIMEOUT_S} s; exiting "
+                                 f"with code {code} without it\n")
+                faulthandler.dump_traceback(all_threads=True)
+                sys.stdout.flush()
+                sys.stderr.flush()
+                os._exit(code)
         rclpy.try_shutdown()
     return code
+
+
+#: How long a node's teardown waits for rclpy's destroy_node before the process exits without it.
+DESTROY_TIMEOUT_S = 5.0
+
+
+def _returns_within(fn: Callable[[], object], timeout_s: float) -> bool:
+    """Run ``fn`` on a daemon thread; True when it returned within ``timeout_s`` (what it
+    raised is raised here), False when it is still running."""
+    done = threading.Event()
+    raised: list = []
+
+    def call():
+        try:
+            fn()
+        except BaseException as e:  # noqa: BLE001 - re-raised in the caller's thread
+            raised.append(e)
+        finally:
+            done.set()
+    threading.Thread(target=call, daemon=True, name="destroy_node").start()
+    if not done.wait(timeout_s):
+        return False
+    if raised:
+        raise raised[0]
+    return True
