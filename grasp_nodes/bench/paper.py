@@ -33,9 +33,8 @@ Parse and grounding run once per trial and every method gets the same scene, par
   the pads (``centre`` off, ``grasping.cloud.centre_on_cloud``);
 * ``ours_centreall`` (single): centred on every observed point between the pads, not on the
   requested part's (``centre_part`` off, as in sessions 3-10);
-* ``ours_centredual`` (dual): the dual-arm candidates centred too, on every point between the
-  pads (``centre_dual`` on, ``centre_part`` off: sessions 3-10; the shipped planner centres
-  single-arm candidates only);
+* ``ours_nocentredual`` (dual): the dual-arm candidates not centred (``centre_dual`` off; in the
+  run of f600fe4 this was ``ours``, and the shipped dual planner ``ours_centredual``);
 * ``ours_nopairretry`` (dual): no new generation when the first pair selection finds no
   cooperative pair (``pair_retries`` off);
 * ``ours_gt``: the same with ground-truth grounding (object and part points from the renderer's
@@ -74,7 +73,7 @@ import numpy as np
 from .tasks import DUAL, SEED_BASE, SINGLE, paper_scene, scene_seed
 
 SINGLE_METHODS = ("ours", "ours_centreall", "ours_nosink", "ours_gt", "unconstrained", "antipodal")
-DUAL_METHODS = ("ours", "ours_centredual", "ours_gt", "fps_knn")
+DUAL_METHODS = ("ours", "ours_nocentredual", "ours_gt", "fps_knn")
 #: The earlier levers' ablations (sessions 4-7), run by `grasp-nodes bench ablations` on the
 #: same scenes and trial code (docs/paper_benchmark.md keeps their last `bench paper` figures).
 SINGLE_ABLATIONS = ("ours_noscreen", "ours_noweight", "ours_lpweight", "ours_footcom", "ours_fcfirst",
@@ -353,7 +352,7 @@ ABLATION_CONFIG: dict[str, dict] = {
     "ours_noreach": dict(reach_filter=False),     # every candidate goes to IK
     "ours_nocentre": dict(centre=False),          # single: not centred on the cloud between the pads
     "ours_centreall": dict(centre_part=False),    # single: centred on every point between the pads (sessions 3-10)
-    "ours_centredual": dict(centre_dual=True, centre_part=False),   # dual: centred as in sessions 3-10
+    "ours_nocentredual": dict(centre_dual=False),  # dual: the candidates not centred
     "ours_nopairretry": dict(pair_retries=False),  # dual: no new generation when no pair is found
     "ours_noweight": dict(weight_check=False),    # no weight-aware order (single) / check (dual)
     "ours_lpweight": dict(weight_model="lp"),     # single: the order by the patches' load factor (LP)

@@ -15,8 +15,9 @@ Every planning decision is written here and only here:
   nothing survived the generator's filters (NO_GRASP); any other failure ends the plan; dual:
   when the first pair selection on the candidates finds no cooperative pair, both arms
   generate again with new seeds (``pair_retries``, ``generate_retries`` times);
-* each single-arm candidate is centred on the observed points between its pads (``centre``;
-  dual-arm ones with ``centre_dual``, off) and each candidate is dropped
+* each single-arm candidate is centred on the requested part's observed points between its
+  pads (``centre``, ``centre_part``), each dual-arm one on every object point there
+  (``centre_dual``), and each candidate is dropped
   when no IK can reach its grasp or pre-grasp (``reach_filter``,
   :mod:`grasp_nodes.kinematics.reach`); an arm left with none retries with a new seed, then
   fails NO_IK (a single-arm task goes on to the other arm);
@@ -102,11 +103,10 @@ class PlannerConfig:
                                       # cloud and table; else (and when False) the tight pre-shape
     centre: bool = True               # single arm: move each grasp along its closing axis to the middle of
                                       # the observed points between its pads (grasping.cloud.centre_on_cloud)
-    centre_part: bool = True          # centre on the requested region's points between the pads (when
-                                      # there are some), not on every object point there
-    centre_dual: bool = False         # the same for the dual-arm candidates: off, a pot's thin handle seen
-                                      # from one side has its seen middle off the handle's (docs/
-                                      # kinematics_and_planning.md, "Centring on the cloud")
+    centre_part: bool = True          # single arm: centre on the requested region's points between the
+                                      # pads (when there are some), not on every object point there
+    centre_dual: bool = True          # dual arm: centre the candidates on every object point between the
+                                      # pads (docs/kinematics_and_planning.md, "Centring on the cloud")
     pair_retries: bool = True         # dual: no cooperative pair among the candidates (before any
                                       # IK) -> both arms generate again, generate_retries times
     reach_filter: bool = True         # drop the candidates whose grasp or pre-grasp no IK can reach
@@ -343,11 +343,11 @@ class Planner:
             res.timings.append((name, time.monotonic() - t))
 
     def _generate(self, res, dl, grounded: Grounded, jobs: list[tuple[str, int]], seed_offset: int = 0,
-                  cloud=None, sink: bool = False, centre: bool = True) -> dict:
+                  cloud=None, sink: bool = False, centre: bool = True, centre_part: bool = False) -> dict:
         """arm -> ArmCandidates (reachable-first), retrying with new seeds on NO_GRASP
-        (``seed + seed_offset + attempt``); with ``centre`` centred (with ``sink`` sunk) and
-        opened on ``cloud`` (default: the grounded object cloud; the planner passes the
-        completed one, :meth:`_check_cloud`)."""
+        (``seed + seed_offset + attempt``); with ``centre`` centred (on the region's points with
+        ``centre_part``; with ``sink`` sunk) and opened on ``cloud`` (default: the grounded
+        object cloud; the planner passes the completed one, :meth:`_check_cloud`)."""
         cloud = grounded.object_points if cloud is None else cloud
         out: dict = {}
         errors: dict = {}
@@ -365,7 +365,7 @@ class Planner:
                     return
                 if len(c) and centre:
                     P, W = centre_on_cloud(c.poses, c.widths, cloud, self.gripper, self.cfg.table_z,
-                                           part_cloud=_region(grounded, region) if self.cfg.centre_part else None)
+                                           part_cloud=_region(grounded, region) if centre_part else None)
                     c = replace(c, poses=P, widths=W)
                 if len(c) and sink:
                     P, W, _ = sink_on_cloud(c.poses, c.widths, cloud, self.gripper, self.cfg.table_z,
@@ -431,7 +431,7 @@ class Planner:
         for arm in self._single_arm_order(parsed, grounded):
             try:
                 cands = self._generate(res, dl, grounded, [(arm, 0)], cloud=cloud, sink=self.cfg.sink,
-                                       centre=self.cfg.centre)[arm]
+                                       centre=self.cfg.centre, centre_part=self.cfg.centre_part)[arm]
             except _StageError as e:
                 if e.err.status != Status.NO_IK:       # out of this arm's reach: the other may reach
                     raise

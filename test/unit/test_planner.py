@@ -424,13 +424,14 @@ def test_single_arm_candidates_are_sunk_on_the_checked_cloud_and_dual_ones_never
 
 @pytest.mark.parametrize("centre,centre_dual", [(True, False), (False, True)])
 def test_centring_runs_on_the_modes_the_config_names(monkeypatch, centre, centre_dual):
-    # single-arm candidates are centred with ``centre``; dual-arm ones only with ``centre_dual``
-    # (shipped off: a thin handle seen from one side has its seen middle off the handle's)
+    # single-arm candidates are centred with ``centre`` (on the requested part's points),
+    # dual-arm ones with ``centre_dual`` (on every point)
     import grasp_nodes.planning.pipeline as pipeline
-    calls = []
+    calls, parts = [], []
 
     def logged(P, W, cloud, gripper, table_z, part_cloud=None):
         calls.append(len(P))
+        parts.append(None if part_cloud is None else len(part_cloud))
         Q = np.array(P)
         Q[:, 0, 3] += 0.002
         return Q, np.asarray(W)
@@ -441,11 +442,13 @@ def test_centring_runs_on_the_modes_the_config_names(monkeypatch, centre, centre
                   ik=lambda a, T: True)
     res = Planner(cfg, st, G).plan("x")
     assert res.ok and calls == ([3] if centre else [])
+    assert parts == ([len(g.region_points[0])] if centre else [])
     assert res.grasps[0].pose[0, 3] == pytest.approx(0.6 + (0.002 if centre else 0.0))
     calls.clear()
+    parts.clear()
     st = Scripted(dual(), g, gen=lambda a, r, s: cands(2, y=0.07 if a == "left" else -0.07), ik=lambda a, T: True)
     res = Planner(cfg, st, G).plan("x")
-    assert res.ok and calls == ([2, 2] if centre_dual else [])
+    assert res.ok and calls == ([2, 2] if centre_dual else []) and parts == ([None, None] if centre_dual else [])
     assert res.grasps[0].pose[0, 3] == pytest.approx(0.6 + (0.002 if centre_dual else 0.0))
 
 
