@@ -13,6 +13,7 @@ from typing import Any, Callable
 import rclpy
 from rcl_interfaces.msg import FloatingPointRange, IntegerRange, ParameterDescriptor, SetParametersResult
 from rclpy.executors import ExternalShutdownException, MultiThreadedExecutor, SingleThreadedExecutor
+from rclpy import signals
 from rclpy.node import Node
 from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy, qos_profile_sensor_data
 
@@ -217,6 +218,12 @@ def run(node_factory: Callable[[], Node], multithreaded: bool | int = False, aft
     # exit at shutdown shows where it hangs (bringup's Graph.stop sends it before SIGKILL)
     faulthandler.register(signal.SIGUSR1, all_threads=True)
     enforce_weights_only()     # no torch.load in a node process unpickles code (grasp_nodes.checkpoints)
+    # SIGINT must not raise KeyboardInterrupt wherever the main thread happens to be: rclpy's
+    # handler shuts the context down (which the spin loop below sees within SPIN_PERIOD_S) and
+    # then calls Python's handler, whose KeyboardInterrupt landing inside rclpy's executor
+    # constructor left a half-built executor whose garbage collection segfaulted (teardown
+    # probe, about 1 SIGINT in 100). With this handler a SIGINT only shuts the context down.
+    signal.signal(signal.SIGINT, _sigint_shuts_down_only)
     rclpy.init(args=args)
     node = executor = None
     code = 0
@@ -226,10 +233,20 @@ def run(node_factory: Callable[[], Node], multithreaded: bool | int = False, aft
         except ConfigError as e:
             rclpy.logging.get_logger("grasp_nodes").error(f"invalid configuration: {e}")
             return 2
-        executor = (MultiThreadedExecutor(num_threads=4 if multithreaded is True else int(multithreaded))
-                    if multithreaded else SingleThreadedExecutor())
-        executor.add_node(node)
+        except Exception:  # noqa: BLE001
+            if rclpy.ok():
+                raise
+            # SIGINT while the node was being built (its next create_* call raised on the shut-
+            # down context): there is nothing to tear down; the shell's code for an interrupt
+            return 130
+        # the node's own exit code from here on, even when the spin never starts: a SIGINT that
+        # arrives while the executor is built shuts the context down and add_node raises (fresh-
+        # clone CI, session 11: the teardown probe exited 0 instead of its code 3)
+        code = getattr(node, "exit_code", 0)
         try:
+            executor = (MultiThreadedExecutor(num_threads=4 if multithreaded is True else int(multithreaded))
+                        if multithreaded else SingleThreadedExecutor())
+            executor.add_node(node)
             # spin in bounded waits, not executor.spin(): a SIGINT whose wake-up of the wait set
             # is lost left a node blocked in wait_set.wait() until bringup SIGKILLed it (seen in
             # CI; faulthandler stacks in the node logs); every 0.25 s the context is checked
@@ -238,9 +255,10 @@ def run(node_factory: Callable[[], Node], multithreaded: bool | int = False, aft
         except (KeyboardInterrupt, ExternalShutdownException):
             pass
         except Exception:  # noqa: BLE001
-            # SIGINT shuts the context down while a multithreaded executor builds its wait
-            # set: rclpy raises RCLError ("the given context is not valid") instead of
-            # ExternalShutdownException. That is a clean shutdown; anything else is not.
+            # SIGINT shuts the context down while the executor is built or a multithreaded
+            # executor builds its wait set: rclpy raises RCLError ("the given context is not
+            # valid") instead of ExternalShutdownException. That is a clean shutdown; anything
+            # else is not.
             if node.context.ok():
                 raise
         if after_spin is not None:
@@ -248,6 +266,12 @@ def run(node_factory: Callable[[], Node], multithreaded: bool | int = False, aft
         else:
             code = getattr(node, "exit_code", 0)
     finally:
+        # rclpy's signal thread triggers every executor's SIGINT guard condition; destroying one
+        # while that thread still runs after the SIGINT segfaulted about 1 run in 60 (teardown
+        # probe, faulthandler: rclpy signals.destroy <- executor.shutdown). Uninstalling the
+        # handlers stops that thread first; a second SIGINT during teardown then raises
+        # KeyboardInterrupt here, which is what it asks for
+        signals.uninstall_signal_handlers()
         if executor is not None:
             # stop the executor (its worker threads and the tasks it has taken) before the node
             # is destroyed: a service destroyed while the executor still held its handle blocked
@@ -272,6 +296,11 @@ def run(node_factory: Callable[[], Node], multithreaded: bool | int = False, aft
                 os._exit(code)
         rclpy.try_shutdown()
     return code
+
+
+def _sigint_shuts_down_only(signum, frame) -> None:
+    """Python's SIGINT handler in a node process: nothing to do (rclpy's own handler, which runs
+    first, has shut the context down)."""
 
 
 #: How long a node's teardown waits for rclpy's destroy_node before the process exits without it.

@@ -23,6 +23,12 @@ SCRIPT = textwrap.dedent("""
 
         def __init__(self):
             super().__init__("teardown_probe")
+            # "ready" from the spinning executor, not the constructor: a SIGINT that lands in
+            # the constructor interrupts it before there is a node to tear down
+            self._ready = self.create_timer(0.05, self._say_ready)
+
+        def _say_ready(self):
+            self._ready.cancel()
             print("ready", flush=True)
 
         def destroy_node(self):
