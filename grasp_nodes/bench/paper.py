@@ -35,6 +35,8 @@ Parse and grounding run once per trial and every method gets the same scene, par
   requested part's (``centre_part`` off, as in sessions 3-10);
 * ``ours_nocentredual`` (dual): the dual-arm candidates not centred (``centre_dual`` off; in the
   run of f600fe4 this was ``ours``, and the shipped dual planner ``ours_centredual``);
+* ``ours_centredualall`` (dual): every dual-arm candidate centred, those closing along the
+  camera's line of sight too (``centre_dual_view_gate_deg`` 0: sessions 10-11's dual planner);
 * ``ours_nopairretry`` (dual): no new generation when the first pair selection finds no
   cooperative pair (``pair_retries`` off);
 * ``ours_gt``: the same with ground-truth grounding (object and part points from the renderer's
@@ -73,7 +75,7 @@ import numpy as np
 from .tasks import DUAL, SEED_BASE, SINGLE, paper_scene, scene_seed
 
 SINGLE_METHODS = ("ours", "ours_centreall", "ours_nosink", "ours_gt", "unconstrained", "antipodal")
-DUAL_METHODS = ("ours", "ours_nocentredual", "ours_gt", "fps_knn")
+DUAL_METHODS = ("ours", "ours_centredualall", "ours_nocentredual", "ours_gt", "fps_knn")
 #: The earlier levers' ablations (sessions 4-7), run by `grasp-nodes bench ablations` on the
 #: same scenes and trial code (docs/paper_benchmark.md keeps their last `bench paper` figures).
 SINGLE_ABLATIONS = ("ours_noscreen", "ours_noweight", "ours_lpweight", "ours_footcom", "ours_fcfirst",
@@ -225,7 +227,8 @@ def _gt_ground(scene, frame):
         obj, parts = _ground_truth_clouds(frame, scene, regs)
         if any(len(p) == 0 for p in parts):
             raise GraspNodesError(Status.NO_PART, "the ground-truth part is not visible")
-        return Grounded(obj.astype(np.float32), tuple(p.astype(np.float32) for p in parts), scene.objects[0].category)
+        return Grounded(obj.astype(np.float32), tuple(p.astype(np.float32) for p in parts), scene.objects[0].category,
+                        viewpoint=np.asarray(frame.T_base_camera, float)[:3, 3].copy())
     return ground_truth
 
 
@@ -235,7 +238,8 @@ def _fps_knn_ground(seed):
 
     def fps_knn(parsed, regions, base):
         g = base()
-        return Grounded(g.object_points, tuple(fps_knn_regions(g.object_points, seed=seed)), g.category, g.stamp_ns)
+        return Grounded(g.object_points, tuple(fps_knn_regions(g.object_points, seed=seed)), g.category, g.stamp_ns,
+                        viewpoint=g.viewpoint)
     return fps_knn
 
 
@@ -353,6 +357,8 @@ ABLATION_CONFIG: dict[str, dict] = {
     "ours_nocentre": dict(centre=False),          # single: not centred on the cloud between the pads
     "ours_centreall": dict(centre_part=False),    # single: centred on every point between the pads (sessions 3-10)
     "ours_nocentredual": dict(centre_dual=False),  # dual: the candidates not centred
+    "ours_centredualall": dict(centre_dual_view_gate_deg=0.0),  # dual: every candidate centred, those
+                                                  # closing along the line of sight too (sessions 10-11)
     "ours_nopairretry": dict(pair_retries=False),  # dual: no new generation when no pair is found
     "ours_noweight": dict(weight_check=False),    # no weight-aware order (single) / check (dual)
     "ours_lpweight": dict(weight_model="lp"),     # single: the order by the patches' load factor (LP)

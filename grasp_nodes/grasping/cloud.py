@@ -196,7 +196,8 @@ CENTRE_MIN_SHIFT = 0.001      # m, offsets below this are left alone
 CENTRE_MIN_PART_POINTS = 5
 
 
-def centre_on_cloud(poses, widths, cloud, gripper, table_z: float | None = None, part_cloud=None):
+def centre_on_cloud(poses, widths, cloud, gripper, table_z: float | None = None, part_cloud=None,
+                    viewpoint=None, view_gate_deg: float = 0.0):
     """(poses, widths): each grasp moved along its closing axis (grasp x) to the middle of the
     observed points between its pads (with ``part_cloud``: of the part's points there, when at
     least :data:`CENTRE_MIN_PART_POINTS`; a mug's body or a pot's lid beside the handle does not
@@ -207,13 +208,24 @@ def centre_on_cloud(poses, widths, cloud, gripper, table_z: float | None = None,
     part's middle one finger touches first and pushes the object (or, on a thin handle, the
     other finger closes past it). A shift of at most ``CENTRE_MAX_SHIFT`` is applied where the
     moved gripper stays free of the cloud (and above ``table_z``) at the new opening; elsewhere
-    the grasp is kept as it was."""
+    the grasp is kept as it was.
+
+    With ``viewpoint`` (the camera's origin, same frame) and ``view_gate_deg`` > 0, a grasp whose
+    closing axis is within ``view_gate_deg`` of the line of sight to its centre is kept as it
+    was: one view sees only the near side of what lies along its line of sight, so the middle of
+    the seen points there is pulled towards the camera (on a round bar of radius r seen at angle
+    phi from its closing axis, by r (1 - sin phi) / 2: half the radius along the line of sight)."""
     P = np.array(poses, float).reshape(-1, 4, 4)
     w = np.broadcast_to(np.asarray(widths, float), (len(P),)).copy()
     cloud = np.asarray(cloud, float).reshape(-1, 3)
     if len(P) == 0 or len(cloud) == 0:
         return P, w
     shift = np.zeros(len(P))
+    seen = np.ones(len(P), bool)
+    if viewpoint is not None and view_gate_deg > 0:
+        ray = P[:, :3, 3] - np.asarray(viewpoint, float).reshape(1, 3)
+        ray /= np.maximum(np.linalg.norm(ray, axis=1, keepdims=True), 1e-9)
+        seen = np.abs(np.einsum("ij,ij->i", ray, P[:, :3, 0])) < np.cos(np.deg2rad(view_gate_deg))
     tree = cloud_index(cloud)[0]
     part = None if part_cloud is None or not len(part_cloud) else np.asarray(part_cloud, float).reshape(-1, 3)
     ptree = None if part is None else cloud_index(part)[0]
@@ -223,7 +235,7 @@ def centre_on_cloud(poses, widths, cloud, gripper, table_z: float | None = None,
             Q, idx = _pad_slab(cloud, gripper, T, w[i], tree)
         if len(idx):
             shift[i] = 0.5 * (Q[:, 0].min() + Q[:, 0].max())
-    move = (np.abs(shift) >= CENTRE_MIN_SHIFT) & (np.abs(shift) <= CENTRE_MAX_SHIFT)
+    move = (np.abs(shift) >= CENTRE_MIN_SHIFT) & (np.abs(shift) <= CENTRE_MAX_SHIFT) & seen
     if not move.any():
         return P, w
     C = P[move].copy()

@@ -192,7 +192,8 @@ class ServiceStages:
                                   max_frame_age_s=float(deadline.max_frame_age_s))
         res = self._call(self.ground_cli, req, deadline, "ground")
         return Grounded(cv.cloud_to_numpy(res.object_cloud), tuple(cv.cloud_to_numpy(c) for c in res.region_clouds),
-                        res.category, cv.stamp_to_ns(res.header.stamp))
+                        res.category, cv.stamp_to_ns(res.header.stamp),
+                        viewpoint=np.array([res.viewpoint.x, res.viewpoint.y, res.viewpoint.z]))
 
     def generate(self, arm, grounded, region, seed, num_samples, num_returned, deadline):
         f = self.node.cfg.base_frame

@@ -17,7 +17,7 @@ from collections import deque
 from dataclasses import dataclass
 
 import numpy as np
-from geometry_msgs.msg import TransformStamped
+from geometry_msgs.msg import Point, TransformStamped
 from grasp_msgs.srv import GroundParts
 from rclpy.callback_groups import MutuallyExclusiveCallbackGroup
 from rclpy.node import Node
@@ -297,6 +297,8 @@ class PartGrounding(Node):
         f = self.cfg.base_frame
         response.object_cloud = cv.numpy_to_cloud(res.object_points, f, stamp_ns)
         response.region_clouds = [cv.numpy_to_cloud(p, f, stamp_ns) for p in res.region_points]
+        eye = np.asarray(self._T_base_camera, float)[:3, 3]
+        response.viewpoint = Point(x=float(eye[0]), y=float(eye[1]), z=float(eye[2]))
         cf = cmsg.header.frame_id or self.cfg.camera.frame
         response.object_mask = cv.numpy_to_image(res.object_mask.astype(np.uint8) * 255, "mono8", cf, stamp_ns)
         response.region_masks = [cv.numpy_to_image(m.astype(np.uint8) * 255, "mono8", cf, stamp_ns)

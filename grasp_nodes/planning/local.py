@@ -121,7 +121,8 @@ class LocalStages:
         if not g.ok:
             raise GraspNodesError(g.status, g.message)
         return Grounded(np.asarray(g.object_points, np.float32),
-                        tuple(np.asarray(p, np.float32) for p in g.region_points), g.category, f.stamp_ns)
+                        tuple(np.asarray(p, np.float32) for p in g.region_points), g.category, f.stamp_ns,
+                        viewpoint=np.asarray(f.T_base_camera, float)[:3, 3].copy())
 
     def generate(self, arm: str, grounded: Grounded, region: int, seed: int, num_samples: int,
                  num_returned: int, deadline: Deadline, mode: str | None = None) -> ArmCandidates:

@@ -17,7 +17,8 @@ Every planning decision is written here and only here:
   generate again with new seeds (``pair_retries``, ``generate_retries`` times);
 * each single-arm candidate is centred on the requested part's observed points between its
   pads (``centre``, ``centre_part``), each dual-arm one on every object point there
-  (``centre_dual``), and each candidate is dropped
+  (``centre_dual``) unless it closes within ``centre_dual_view_gate_deg`` of the camera's line
+  of sight (``Grounded.viewpoint``), and each candidate is dropped
   when no IK can reach its grasp or pre-grasp (``reach_filter``,
   :mod:`grasp_nodes.kinematics.reach`); an arm left with none retries with a new seed, then
   fails NO_IK (a single-arm task goes on to the other arm);
@@ -107,6 +108,9 @@ class PlannerConfig:
                                       # pads (when there are some), not on every object point there
     centre_dual: bool = True          # dual arm: centre the candidates on every object point between the
                                       # pads (docs/kinematics_and_planning.md, "Centring on the cloud")
+    centre_dual_view_gate_deg: float = 45.0  # dual arm: a candidate whose closing axis is within this
+                                      # angle of the camera's line of sight is not centred (the far
+                                      # side of what it closes on is unseen; 0 = every one centred)
     pair_retries: bool = True         # dual: no cooperative pair among the candidates (before any
                                       # IK) -> both arms generate again, generate_retries times
     reach_filter: bool = True         # drop the candidates whose grasp or pre-grasp no IK can reach
@@ -179,6 +183,7 @@ class Grounded:
     region_points: tuple                      # one (M_i,3) per requested region, same order
     category: str = ""
     stamp_ns: int = 0                         # the sensor stamp of the frame
+    viewpoint: np.ndarray | None = None       # (3,) the camera's origin, base frame (None = unknown)
 
 
 @dataclass(frozen=True)
@@ -343,11 +348,13 @@ class Planner:
             res.timings.append((name, time.monotonic() - t))
 
     def _generate(self, res, dl, grounded: Grounded, jobs: list[tuple[str, int]], seed_offset: int = 0,
-                  cloud=None, sink: bool = False, centre: bool = True, centre_part: bool = False) -> dict:
+                  cloud=None, sink: bool = False, centre: bool = True, centre_part: bool = False,
+                  view_gate_deg: float = 0.0) -> dict:
         """arm -> ArmCandidates (reachable-first), retrying with new seeds on NO_GRASP
         (``seed + seed_offset + attempt``); with ``centre`` centred (on the region's points with
-        ``centre_part``; with ``sink`` sunk) and opened on ``cloud`` (default: the grounded
-        object cloud; the planner passes the completed one, :meth:`_check_cloud`)."""
+        ``centre_part``; not those closing within ``view_gate_deg`` of the camera's line of
+        sight; with ``sink`` sunk) and opened on ``cloud`` (default: the grounded object cloud;
+        the planner passes the completed one, :meth:`_check_cloud`)."""
         cloud = grounded.object_points if cloud is None else cloud
         out: dict = {}
         errors: dict = {}
@@ -365,7 +372,8 @@ class Planner:
                     return
                 if len(c) and centre:
                     P, W = centre_on_cloud(c.poses, c.widths, cloud, self.gripper, self.cfg.table_z,
-                                           part_cloud=_region(grounded, region) if centre_part else None)
+                                           part_cloud=_region(grounded, region) if centre_part else None,
+                                           viewpoint=grounded.viewpoint, view_gate_deg=view_gate_deg)
                     c = replace(c, poses=P, widths=W)
                 if len(c) and sink:
                     P, W, _ = sink_on_cloud(c.poses, c.widths, cloud, self.gripper, self.cfg.table_z,
@@ -521,7 +529,8 @@ class Planner:
             # no cooperative pair among these candidates (before any IK): generate both arms
             # again with new seeds, as a generation that ends NO_GRASP is retried
             cands = self._generate(res, dl, grounded, [("left", li), ("right", ri)], seed_offset=k * rounds,
-                                   cloud=cloud, centre=self.cfg.centre_dual)
+                                   cloud=cloud, centre=self.cfg.centre_dual,
+                                   view_gate_deg=self.cfg.centre_dual_view_gate_deg)
             try:
                 return self._pair_and_solve(res, dl, checked, cands["left"], cands["right"])
             except _NoPair as e:

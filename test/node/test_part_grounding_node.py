@@ -50,6 +50,9 @@ def test_mug_handle_success(rig, scene_frame):
     obj = cv.cloud_to_numpy(r.object_cloud)
     mug_xy = sc.poses[0][:2, 3]
     assert np.linalg.norm(obj[:, :2].mean(0) - mug_xy) < 0.05      # the mug, in the base frame
+    # seen from the camera's optical centre, the frame's extrinsic (the node's parameters here)
+    eye = np.asarray(rig.node._T_base_camera)[:3, 3]
+    assert np.allclose([r.viewpoint.x, r.viewpoint.y, r.viewpoint.z], eye) and np.linalg.norm(eye) > 0.3
     hm = cv.image_to_numpy(r.region_masks[0]) > 0
     on_handle = ((f.instance == 1) & (f.part == sc.objects[0].part_label("handle")) & hm).sum() / hm.sum()
     assert on_handle > 0.6

@@ -398,7 +398,7 @@ def test_single_arm_candidates_are_sunk_on_the_checked_cloud_and_dual_ones_never
     import grasp_nodes.planning.pipeline as pipeline
     calls = []
 
-    def logged(P, W, cloud, gripper, table_z, part_cloud=None):
+    def logged(P, W, cloud, gripper, table_z, part_cloud=None, **view):
         calls.append((len(P), len(cloud), None if part_cloud is None else len(part_cloud), table_z))
         Q = np.array(P)
         Q[:, 2, 3] -= 0.004
@@ -427,11 +427,12 @@ def test_centring_runs_on_the_modes_the_config_names(monkeypatch, centre, centre
     # single-arm candidates are centred with ``centre`` (on the requested part's points),
     # dual-arm ones with ``centre_dual`` (on every point)
     import grasp_nodes.planning.pipeline as pipeline
-    calls, parts = [], []
+    calls, parts, views = [], [], []
 
-    def logged(P, W, cloud, gripper, table_z, part_cloud=None):
+    def logged(P, W, cloud, gripper, table_z, part_cloud=None, **view):
         calls.append(len(P))
         parts.append(None if part_cloud is None else len(part_cloud))
+        views.append((None if view["viewpoint"] is None else tuple(view["viewpoint"]), view["view_gate_deg"]))
         Q = np.array(P)
         Q[:, 0, 3] += 0.002
         return Q, np.asarray(W)
@@ -444,11 +445,18 @@ def test_centring_runs_on_the_modes_the_config_names(monkeypatch, centre, centre
     assert res.ok and calls == ([3] if centre else [])
     assert parts == ([len(g.region_points[0])] if centre else [])
     assert res.grasps[0].pose[0, 3] == pytest.approx(0.6 + (0.002 if centre else 0.0))
+    assert views == ([(None, 0.0)] if centre else [])          # single arm: no view gate
     calls.clear()
     parts.clear()
-    st = Scripted(dual(), g, gen=lambda a, r, s: cands(2, y=0.07 if a == "left" else -0.07), ik=lambda a, T: True)
+    views.clear()
+    eye = (0.12, 0.0, 0.62)
+    st = Scripted(dual(), replace(g, viewpoint=np.array(eye)), gen=lambda a, r, s: cands(2, y=0.07 if a == "left" else -0.07),
+                  ik=lambda a, T: True)
     res = Planner(cfg, st, G).plan("x")
     assert res.ok and calls == ([2, 2] if centre_dual else []) and parts == ([None, None] if centre_dual else [])
+    # dual: the grounding's viewpoint and the configured gate reach the centring
+    assert views == ([(eye, cfg.centre_dual_view_gate_deg)] * 2 if centre_dual else [])
+    assert cfg.centre_dual_view_gate_deg == 45.0
     assert res.grasps[0].pose[0, 3] == pytest.approx(0.6 + (0.002 if centre_dual else 0.0))
 
 

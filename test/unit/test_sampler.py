@@ -268,6 +268,24 @@ def test_centring_on_the_part_ignores_the_other_points_between_the_pads():
     assert P[0, 0, 3] == pytest.approx(0.0, abs=5e-4)
 
 
+def test_centring_leaves_a_grasp_closing_along_the_line_of_sight():
+    """The same 6 mm-off handle: seen from a camera along the closing axis (x) the grasp is kept
+    as it was with a 45 deg gate; seen from the side (y) it is centred; no gate, no viewpoint or
+    a gate of 0 centre as before."""
+    from grasp_nodes.grasping.cloud import centre_on_cloud
+    g = load_gripper("baxter_electric")
+    pts, H = _bar(0.001, 0.011), np.eye(4)[None]
+    along, across = np.array([-0.5, 0.1, 0.3]), np.array([0.05, -0.6, 0.2])   # 32 / 85 deg from the closing axis
+    kept, _ = centre_on_cloud(H, [g.max_width], pts, g, viewpoint=along, view_gate_deg=45.0)
+    assert np.array_equal(kept[0], np.eye(4))
+    for view, gate in ((across, 45.0), (along, 0.0), (None, 45.0)):
+        P, _ = centre_on_cloud(H, [g.max_width], pts, g, viewpoint=view, view_gate_deg=gate)
+        assert P[0, 0, 3] == pytest.approx(0.006, abs=5e-4)
+    # the gate is on the angle's size, not its sign: a camera on the other side too
+    kept, _ = centre_on_cloud(H, [g.max_width], pts, g, viewpoint=-along, view_gate_deg=45.0)
+    assert np.array_equal(kept[0], np.eye(4))
+
+
 def test_centring_keeps_a_grasp_whose_moved_gripper_would_collide(monkeypatch):
     from grasp_nodes.grasping.cloud import centre_on_cloud
     g = load_gripper("baxter_electric")
