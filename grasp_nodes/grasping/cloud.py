@@ -229,13 +229,14 @@ def centre_on_cloud(poses, widths, cloud, gripper, table_z: float | None = None,
     tree = cloud_index(cloud)[0]
     part = None if part_cloud is None or not len(part_cloud) else np.asarray(part_cloud, float).reshape(-1, 3)
     ptree = None if part is None else cloud_index(part)[0]
-    for i, T in enumerate(P):
+    for i in np.flatnonzero(seen):          # a gated grasp is not moved: its slab is not needed
+        T = P[i]
         Q, idx = (None, []) if part is None else _pad_slab(part, gripper, T, w[i], ptree)
         if len(idx) < CENTRE_MIN_PART_POINTS:
             Q, idx = _pad_slab(cloud, gripper, T, w[i], tree)
         if len(idx):
             shift[i] = 0.5 * (Q[:, 0].min() + Q[:, 0].max())
-    move = (np.abs(shift) >= CENTRE_MIN_SHIFT) & (np.abs(shift) <= CENTRE_MAX_SHIFT) & seen
+    move = (np.abs(shift) >= CENTRE_MIN_SHIFT) & (np.abs(shift) <= CENTRE_MAX_SHIFT)
     if not move.any():
         return P, w
     C = P[move].copy()
