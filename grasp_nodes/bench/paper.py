@@ -365,6 +365,7 @@ ABLATION_CONFIG: dict[str, dict] = {
     "ours_footcom": dict(part_com=False),         # single: the weight at the footprint centroid
     "ours_roll": dict(roll_variants=True),        # single: the candidates' roll variants added
     "ours_noroll": dict(roll_variants=False),
+    "ours_rollgate": dict(roll_gate_ratio=1.0),   # single: roll variants only when no candidate is predicted to hold
     "ours_complete": dict(complete_body=True),    # single: checks on the revolved-body completion
     "ours_nocomplete": dict(complete_body=False),  # single: on the cloud as seen
     "ours_rollcomplete": dict(roll_variants=True, complete_body=True),

@@ -26,7 +26,10 @@ class SegmentConfig:
     colour_height_m / colour_dist: points between colour_height_m and min_height_m are kept
     only when their colour differs from the table's by more than colour_dist (0..255 RGB
     distance). voxel_m: clustering voxel (26-connected voxels join). min_points: smaller
-    clusters are dropped. max_height_m: points higher above the table are ignored."""
+    clusters are dropped. max_height_m: points higher above the table are ignored.
+    float_lift_m / float_gap_m: a cluster whose lowest point is more than float_lift_m above
+    the table rests on nothing; it is merged into the nearest resting cluster when the two
+    come within float_gap_m and it is small beside it (:func:`merge_floating_fragments`; float_gap_m 0 turns it off)."""
     ransac_iters: int = 150
     ransac_sample: int = 3000
     plane_inlier_m: float = 0.008
@@ -38,12 +41,16 @@ class SegmentConfig:
     max_height_m: float = 0.6
     voxel_m: float = 0.006
     min_points: int = 120
+    float_lift_m: float = 0.02
+    float_gap_m: float = 0.03
     seed: int = 0
 
     def validate(self) -> "SegmentConfig":
-        for k in ("plane_inlier_m", "min_height_m", "voxel_m", "max_height_m"):
+        for k in ("plane_inlier_m", "min_height_m", "voxel_m", "max_height_m", "float_lift_m"):
             if not getattr(self, k) > 0:
                 raise ValueError(f"SegmentConfig.{k} must be > 0, got {getattr(self, k)}")
+        if not 0 <= self.float_gap_m < 0.5:
+            raise ValueError(f"SegmentConfig.float_gap_m must be in [0, 0.5) m, got {self.float_gap_m}")
         if not 0 <= self.colour_height_m <= self.min_height_m:
             raise ValueError("SegmentConfig.colour_height_m must lie in [0, min_height_m]")
         if self.ransac_iters < 1 or self.ransac_sample < 3 or self.min_points < 1:
@@ -206,6 +213,49 @@ def merge_footprint_fragments(clusters: list[Cluster], min_points: int,
     return sorted(out, key=lambda c: -len(c.pixels))
 
 
+def merge_floating_fragments(clusters: list[Cluster], plane: np.ndarray, lift_m: float = 0.02,
+                             gap_m: float = 0.03, max_share: float = 0.15) -> list[Cluster]:
+    """Every object rests on the table, so a cluster whose lowest point (its 2nd height
+    percentile, against depth noise) is more than ``lift_m`` above the ``plane`` rests on
+    nothing: it is a piece of an object whose link to the rest was not seen. A kettle's handle
+    loop seen over the body from the front is one: the body hides where the loop joins it, and
+    the loop comes out as its own cluster 9-30 mm from the body's. Such a fragment is merged
+    into the resting cluster nearest to it in 3D when they come within ``gap_m`` and the
+    fragment has at most ``max_share`` of that cluster's points. What is left in view of an
+    object hidden behind another also floats, but it is a large share of the cluster that
+    hides it (60-90 % on development scenes), and is left alone, as are fragments with no
+    resting neighbour within ``gap_m``. Input sorted largest first; so is the output."""
+    from scipy.spatial import cKDTree
+    if gap_m <= 0 or len(clusters) < 2:
+        return clusters
+    n, d = np.asarray(plane[:3], float), float(plane[3])
+    lift = [float(np.percentile(c.points @ n + d, 2)) for c in clusters]
+    hosts = [k for k, h in enumerate(lift) if h <= lift_m]
+    trees = {k: cKDTree(clusters[k].points) for k in hosts}
+    into: dict[int, list[int]] = {}
+    for k, h in enumerate(lift):
+        if h <= lift_m:
+            continue
+        f = clusters[k].points
+        gaps = [(float(trees[j].query(f, distance_upper_bound=gap_m)[0].min()), j) for j in hosts]
+        if gaps:
+            gap, j = min(gaps)
+            if gap <= gap_m and len(f) <= max_share * len(clusters[j].points):
+                into.setdefault(j, []).append(k)
+    if not into:
+        return clusters
+    gone = {k for ks in into.values() for k in ks}
+    out = []
+    for j, c in enumerate(clusters):
+        if j in gone:
+            continue
+        parts = [c] + [clusters[k] for k in into.get(j, [])]
+        out.append(c if len(parts) == 1 else Cluster(np.concatenate([p.points for p in parts]),
+                                                     np.concatenate([p.pixels for p in parts]),
+                                                     np.concatenate([p.colors for p in parts])))
+    return sorted(out, key=lambda c: -len(c.pixels))
+
+
 def segment_frame(depth: np.ndarray, color: np.ndarray, camera: CameraConfig,
                   T_base_camera: np.ndarray | None = None, cfg: SegmentConfig = SegmentConfig(),
                   table_height_hint: float | None = None) -> Segmentation:
@@ -249,6 +299,7 @@ def segment_frame(depth: np.ndarray, color: np.ndarray, camera: CameraConfig,
             members = k[order[starts[c]:starts[c + 1]]]
             clusters.append(Cluster(pts[members], idx[members], rgb[members]))
     clusters = merge_footprint_fragments(clusters, cfg.min_points)
+    clusters = merge_floating_fragments(clusters, plane, cfg.float_lift_m, cfg.float_gap_m)
     # table height under the camera's view centre (for a tilted plane: at the cloud centroid xy)
     cxy = pts[:, :2].mean(0)
     zt = float(-(plane[3] + plane[0] * cxy[0] + plane[1] * cxy[1]) / plane[2])

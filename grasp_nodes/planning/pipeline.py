@@ -64,7 +64,7 @@ from ..kinematics.ik import TargetSolution
 from ..parsing.result import ParseResult, Region
 from ..status import GraspNodesError, Status
 from ..vocabulary import Vocabulary, load_vocabulary
-from .pairs import Candidates, reachable_order
+from .pairs import GRAVITY, Candidates, reachable_order
 from .com_prior import load_com_priors, part_com
 from .single import WEIGHT_MODELS, screen_order
 
@@ -97,6 +97,9 @@ class PlannerConfig:
     roll_variants: bool = False       # single arm, with the weight order: add each candidate rolled
                                       # about the bar it holds (grasping.refine), so the order can
                                       # pick the closing direction that carries the weight's torque
+    roll_gate_ratio: float = 0.0      # single arm, with the weight order and roll_variants off: add the
+                                      # roll variants only when no generated candidate's predicted load
+                                      # ratio (planning.single) is below this (0 = never)
     table_z: float = -0.18            # table top, base z (the single-arm screen's floor)
     max_frame_age_s: float = 1.0      # ground only on a frame that arrived at most this long ago
                                       # (0 = any age); a stale or missing camera is NO_DATA
@@ -130,6 +133,8 @@ class PlannerConfig:
             raise ValueError("collision_margin_m must be in [0, 0.5) m and table_z finite")
         if self.weight_model not in WEIGHT_MODELS:
             raise ValueError(f"weight_model must be one of {WEIGHT_MODELS}, got {self.weight_model!r}")
+        if not 0 <= self.roll_gate_ratio < 100:
+            raise ValueError(f"roll_gate_ratio must be in [0, 100), got {self.roll_gate_ratio}")
         if not 0 <= self.max_frame_age_s <= 3600:
             raise ValueError(f"max_frame_age_s must be in [0, 3600] s, got {self.max_frame_age_s}")
         return self
@@ -451,10 +456,10 @@ class Planner:
                 continue
             if self.cfg.screen_single and len(grounded.object_points) >= 10:
                 mass = self._mass_prior(parsed.object) if self.cfg.weight_check else 0.0
-                if self.cfg.roll_variants and mass > 0:
+                com = self._com_prior(parsed, grounded) if mass > 0 else None
+                if mass > 0 and (self.cfg.roll_variants or self._short_of_weight(cands, cloud, com, mass)):
                     cands = self._stage(res, "screen", "generate", dl,
                                         lambda: self._with_rolls(arm, cands, grounded, cloud))
-                com = self._com_prior(parsed, grounded) if mass > 0 else None
                 part = grounded.region_points[0] if self.cfg.complete_body and len(grounded.region_points[0]) else None
                 cands = cands.take(self._stage(res, "screen", "generate", dl, lambda: screen_order(
                     cands.poses, cands.widths, cloud, self.gripper, self.cfg.table_z,
@@ -481,6 +486,18 @@ class Planner:
         regions = [r for r in grounded.region_points if len(r)]
         part = np.concatenate(regions) if regions else None
         return revolve_complete(grounded.object_points, part)[0].astype(np.float32)
+
+    def _short_of_weight(self, cands: ArmCandidates, cloud, com, mass_kg: float) -> bool:
+        """Whether every candidate's predicted load ratio (the weight ``mass_kg`` at ``com``,
+        default the cloud's footprint estimate; :func:`grasp_nodes.grasping.quality.pinch_load_ratio`)
+        is at least ``roll_gate_ratio`` (False when the gate is off)."""
+        if not self.cfg.roll_gate_ratio > 0 or not len(cands):
+            return False
+        from ..grasping.cloud import estimate_com
+        from ..grasping.quality import pinch_load_ratio
+        c = estimate_com(np.asarray(cloud, float)) if com is None else com
+        r = pinch_load_ratio(cands.poses, c, mass_kg * GRAVITY, self.gripper.grip_force, self.gripper.friction)
+        return bool(np.min(r) >= self.cfg.roll_gate_ratio)
 
     def _with_rolls(self, arm: str, cands: ArmCandidates, grounded: Grounded, cloud=None) -> ArmCandidates:
         """``cands`` followed by their roll variants that pass the cloud checks

@@ -12,7 +12,7 @@ from grasp_nodes.grounding import (Grounder, Instance, ObjectMatcher, RegionRequ
 from grasp_nodes.grounding.regions import complete_for_requests, complete_repeated_part, fit_circle
 from grasp_nodes.grounding.model import (GroundingNet, NetConfig, load_checkpoint, part_mask_table,
                                          part_space, point_features, save_checkpoint)
-from grasp_nodes.grounding.segment import voxel_components
+from grasp_nodes.grounding.segment import Cluster, SegmentConfig, merge_floating_fragments, voxel_components
 from grasp_nodes.parsing import EmbeddedParser
 from grasp_nodes.scenes import COLOUR_RGB, compose_scene, render_frame
 from grasp_nodes.status import GraspNodesError, Status
@@ -68,6 +68,59 @@ def test_all_invalid_depth_is_no_data(frame_scene):
     with pytest.raises(GraspNodesError) as e:
         segment_frame(np.zeros_like(f.depth), f.color, CELL.camera)
     assert e.value.status == Status.NO_DATA
+
+
+def _blob(lo, hi, n, seed):
+    p = np.random.default_rng(seed).uniform(lo, hi, (n, 3)).astype(np.float32)
+    return Cluster(p, np.arange(n) + 10000 * seed, np.zeros((n, 3), np.uint8))
+
+
+PLANE = np.array([0.0, 0.0, 1.0, 0.0])      # the table is z = 0
+
+
+def test_floating_fragment_near_a_resting_cluster_is_merged():
+    body = _blob([0, 0, 0], [0.15, 0.15, 0.18], 4000, 1)              # rests on the table
+    handle = _blob([0.165, 0.05, 0.08], [0.18, 0.07, 0.15], 300, 2)     # 15 mm off, 8 cm up
+    far = _blob([0.40, 0.05, 0.08], [0.42, 0.07, 0.15], 300, 3)         # floats, nothing near
+    out = merge_floating_fragments([body, handle, far], PLANE, lift_m=0.02, gap_m=0.03)
+    assert len(out) == 2
+    assert len(out[0].points) == 4300 and set(handle.pixels) <= set(out[0].pixels)
+    assert set(out[1].pixels) == set(far.pixels)
+
+
+def test_large_floating_fragment_is_a_hidden_object_and_stays():
+    front = _blob([0, 0, 0], [0.15, 0.15, 0.10], 3000, 1)
+    behind_top = _blob([0.0, 0.165, 0.06], [0.15, 0.25, 0.2], 2000, 2)   # 67 % of the front one
+    out = merge_floating_fragments([front, behind_top], PLANE, lift_m=0.02, gap_m=0.03)
+    assert [len(c.points) for c in out] == [3000, 2000]
+
+
+def test_resting_clusters_and_gap_zero_are_left_alone():
+    a = _blob([0, 0, 0], [0.1, 0.1, 0.1], 2000, 1)
+    b = _blob([0.11, 0, 0], [0.2, 0.1, 0.02], 200, 2)                   # 10 mm off, on the table
+    c = _blob([0.11, 0, 0.05], [0.13, 0.02, 0.08], 100, 3)              # floats 10 mm off
+    assert len(merge_floating_fragments([a, b, c], PLANE, gap_m=0.03)) == 2
+    assert len(merge_floating_fragments([a, b, c], PLANE, gap_m=0.0)) == 3
+    with pytest.raises(ValueError):
+        SegmentConfig(float_gap_m=-0.01).validate()
+
+
+def test_kettle_handle_seen_over_its_body_joins_the_kettle():
+    # development scene 101 of the kettle task (not a benchmark scene): the body hides where the
+    # loop joins it, and the loop is a cluster of its own 19 mm from the body's
+    from grasp_nodes.bench.tasks import paper_scene, scene_seed
+    sc = paper_scene("kettle", 101, CELL)
+    f = render_frame(sc, CELL.camera, rng=np.random.default_rng(scene_seed("kettle", 101)))
+    handle = np.flatnonzero(((f.instance == 1) & (f.part == sc.objects[0].part_label("handle"))).ravel())
+    kettle = np.flatnonzero(f.instance.ravel() == 1)
+
+    def share(cfg):
+        seg = segment_frame(f.depth, f.color, CELL.camera, f.T_base_camera, cfg)
+        best = max(seg.clusters, key=lambda c: len(np.intersect1d(c.pixels, kettle)))
+        assert np.isin(best.pixels, kettle).mean() > 0.99
+        return np.isin(handle, best.pixels).mean()
+    assert share(SegmentConfig(float_gap_m=0.0)) < 0.2
+    assert share(SegmentConfig()) > 0.6
 
 
 def test_voxel_components_separates_blobs():
