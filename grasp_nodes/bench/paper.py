@@ -21,6 +21,8 @@ Parse and grounding run once per trial and every method gets the same scene, par
   off: no revolved-body completion, ``grasping.completion``);
 * ``ours_roll`` (single): the candidates and their roll variants about the bar they hold
   (``roll_variants`` on, ``grasping.refine``), so the weight order can pick the closing direction;
+* ``ours_norollgate`` (single): without the roll gate (``roll_gate_ratio`` 0: no roll variants
+  even when no candidate is predicted to carry the weight; sessions 9-12's planner);
 * ``ours_noscreen`` (single): the same candidates without the single-arm screen
   (``planning.single``: collision on the observed cloud, two-contact force closure);
 * ``ours_noweight``: the same candidates without the weight prior (``weight_check`` off:
@@ -74,7 +76,7 @@ import numpy as np
 
 from .tasks import DUAL, SEED_BASE, SINGLE, paper_scene, scene_seed
 
-SINGLE_METHODS = ("ours", "ours_centreall", "ours_nosink", "ours_gt", "unconstrained", "antipodal")
+SINGLE_METHODS = ("ours", "ours_norollgate", "ours_nosink", "ours_gt", "unconstrained", "antipodal")
 DUAL_METHODS = ("ours", "ours_centredualall", "ours_nocentredual", "ours_gt", "fps_knn")
 #: The earlier levers' ablations (sessions 4-7), run by `grasp-nodes bench ablations` on the
 #: same scenes and trial code (docs/paper_benchmark.md keeps their last `bench paper` figures).
@@ -365,7 +367,8 @@ ABLATION_CONFIG: dict[str, dict] = {
     "ours_footcom": dict(part_com=False),         # single: the weight at the footprint centroid
     "ours_roll": dict(roll_variants=True),        # single: the candidates' roll variants added
     "ours_noroll": dict(roll_variants=False),
-    "ours_rollgate": dict(roll_gate_ratio=1.0),   # single: roll variants only when no candidate is predicted to hold
+    "ours_rollgate": dict(roll_gate_ratio=1.0),
+    "ours_rollgate45": dict(roll_gate_ratio=1.0, roll_max_tilt_deg=45.0),   # single: roll variants only when no candidate is predicted to hold
     "ours_complete": dict(complete_body=True),    # single: checks on the revolved-body completion
     "ours_nocomplete": dict(complete_body=False),  # single: on the cloud as seen
     "ours_rollcomplete": dict(roll_variants=True, complete_body=True),

@@ -97,9 +97,10 @@ class PlannerConfig:
     roll_variants: bool = False       # single arm, with the weight order: add each candidate rolled
                                       # about the bar it holds (grasping.refine), so the order can
                                       # pick the closing direction that carries the weight's torque
-    roll_gate_ratio: float = 0.0      # single arm, with the weight order and roll_variants off: add the
-                                      # roll variants only when no generated candidate's predicted load
-                                      # ratio (planning.single) is below this (0 = never)
+    roll_gate_ratio: float = 1.0      # single arm, with the weight order and roll_variants off: add the
+                                      # roll variants when no generated candidate's predicted load ratio
+                                      # (grasping.quality.pinch_load_ratio) is below this, i.e. none is
+                                      # predicted to carry the weight (0 = never)
     table_z: float = -0.18            # table top, base z (the single-arm screen's floor)
     max_frame_age_s: float = 1.0      # ground only on a frame that arrived at most this long ago
                                       # (0 = any age); a stale or missing camera is NO_DATA

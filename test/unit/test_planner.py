@@ -476,3 +476,34 @@ def test_success_message_reports_the_plans_wall_time_not_the_sum_of_concurrent_s
     reported = float(res.message.rsplit(" in ", 1)[1].removesuffix(" s"))
     summed = sum(d for _, d in res.timings)
     assert summed >= 0.4 and reported <= wall + 0.01 and reported < summed - 0.1
+
+
+def test_roll_gate_opens_only_when_no_candidate_is_predicted_to_carry_the_weight():
+    from grasp_nodes.grasping.quality import pinch_load_ratio
+    p = Planner(CFG, Scripted(single(), grounded(0.0)), G)
+    com = np.array([0.6, 0.0, 0.0])
+    near, far = cands(2), cands(2, y=0.3)        # closing along x; the far ones' lever is along y
+    r = lambda c: pinch_load_ratio(c.poses, com, 1.0 * 9.81, G.grip_force, G.friction)   # noqa: E731
+    assert r(near).max() < 1.0 <= r(far).min()  # the far pinches spin about their closing axis
+    assert not p._short_of_weight(near, None, com, 1.0)
+    assert p._short_of_weight(far, None, com, 1.0)
+    assert not p._short_of_weight(ArmCandidates.concat([far, near]), None, com, 1.0)   # one carries it
+    assert not Planner(replace(CFG, roll_gate_ratio=0.0), p.stages, G)._short_of_weight(far, None, com, 1.0)
+    with pytest.raises(ValueError):
+        replace(CFG, roll_gate_ratio=-1.0).validate()
+
+
+@pytest.mark.parametrize("gate", [0.0, 1.0])
+def test_the_plan_adds_roll_variants_when_the_gate_opens(monkeypatch, gate):
+    calls = []
+
+    def rolls(self, arm, c, grounded, cloud=None):
+        calls.append(len(c))
+        return c
+    monkeypatch.setattr(Planner, "_with_rolls", rolls)
+    # a 1.5 kg-prior kettle held 0.3 m from its cloud, across the lever: no candidate carries it
+    parsed = replace(single(), object="kettle")
+    st = Scripted(parsed, grounded(0.0), gen=lambda a, r, s: cands(3, y=0.3), ik=lambda a, T: True)
+    cfg = replace(CFG, screen_single=True, roll_gate_ratio=gate, reach_filter=False, sink=False, centre=False)
+    assert Planner(cfg, st, G).plan("x").ok
+    assert calls == ([3] if gate else [])
