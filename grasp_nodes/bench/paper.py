@@ -367,8 +367,8 @@ ABLATION_CONFIG: dict[str, dict] = {
     "ours_footcom": dict(part_com=False),         # single: the weight at the footprint centroid
     "ours_roll": dict(roll_variants=True),        # single: the candidates' roll variants added
     "ours_noroll": dict(roll_variants=False),
-    "ours_rollgate": dict(roll_gate_ratio=1.0),
-    "ours_rollgate45": dict(roll_gate_ratio=1.0, roll_max_tilt_deg=45.0),   # single: roll variants only when no candidate is predicted to hold
+    "ours_norollgate": dict(roll_gate_ratio=0.0),  # single: no roll variants even when no candidate is
+                                                  # predicted to carry the weight (sessions 9-12)
     "ours_complete": dict(complete_body=True),    # single: checks on the revolved-body completion
     "ours_nocomplete": dict(complete_body=False),  # single: on the cloud as seen
     "ours_rollcomplete": dict(roll_variants=True, complete_body=True),
@@ -377,8 +377,15 @@ ABLATION_CONFIG: dict[str, dict] = {
 }
 
 
+#: The methods that replace a stage of the shipped planner (:func:`_method_planner`).
+STAGE_METHODS = ("ours_gt", "unconstrained", "antipodal", "fps_knn")
+
+
 def _method_planner(m: str, base, memo: dict, scene, frame, seed: int):
     """The shipped planner (its config from cell.yaml, the trial's seed) on method ``m``'s stages."""
+    if m not in ABLATION_CONFIG and m not in STAGE_METHODS and m not in BASELINES and m != "ours":
+        raise ValueError(f"unknown method {m!r}: not 'ours', an ablation (ABLATION_CONFIG), a stage "
+                         f"method {STAGE_METHODS} or a baseline {tuple(BASELINES)}")
     planner = _CTX["planner"].with_config(seed=seed, **ABLATION_CONFIG.get(m, {}))
     if m in BASELINES and not _baseline(m).available():
         raise RuntimeError(f"baseline {m!r} is not installed: run `make baselines` (docs/baselines.md)")

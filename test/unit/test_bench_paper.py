@@ -125,3 +125,17 @@ def test_every_listed_benchmark_has_a_run():
     assert "paper" in BENCHMARKS and "real" in BENCHMARKS and "tasks" not in BENCHMARKS
     for name in BENCHMARKS:
         assert callable(getattr(importlib.import_module(f"grasp_nodes.bench.{name}"), "run", None)), name
+
+
+def test_every_benchmark_method_is_a_real_planner_variant():
+    # a method name the planner does not know must not quietly run as `ours`
+    import pytest
+
+    from grasp_nodes.bench.paper import (ABLATION_CONFIG, BASELINES, STAGE_METHODS, _method_planner)
+    from grasp_nodes.planning.pipeline import PlannerConfig
+    for m in SINGLE_METHODS + DUAL_METHODS + SINGLE_ABLATIONS + DUAL_ABLATIONS:
+        assert m == "ours" or m in ABLATION_CONFIG or m in STAGE_METHODS or m in BASELINES, m
+    for m, cfg in ABLATION_CONFIG.items():      # every ablation is a valid config
+        PlannerConfig(**cfg).validate()
+    with pytest.raises(ValueError, match="unknown method"):
+        _method_planner("ours_norolgate", None, {}, None, None, 0)
