@@ -13,7 +13,7 @@ from ..status import GraspNodesError, Status
 from ..vocabulary import Vocabulary, load_vocabulary
 from .model import part_space
 from .regions import RegionRequest, complete_for_requests, region_indices, remove_outliers
-from .segment import SegmentConfig, segment_frame
+from .segment import SegmentConfig, merge_floating_fragments, segment_frame
 from .select import Instance, ObjectMatcher, select_target
 
 
@@ -128,6 +128,41 @@ class Grounder:
         c = seg.clusters[k]
         names = list(self.vocab.category_names)
         label_cat = category or names[int(np.argmax(probs[k]))]
+        n_merged = 0
+        try:
+            parts = self._parts(c, seg, label_cat, regs, tm, (H, W))
+        except GraspNodesError as e:
+            # a requested part missing from the target's cluster may be a fragment of it that
+            # rests on nothing (a handle loop whose joins the body hides): merge those and retry
+            whole = self._with_floating_fragments(seg, c)
+            if e.status != Status.NO_PART or whole is None:
+                raise
+            n_merged, c = len(whole.pixels) - len(c.pixels), whole
+            parts = self._parts(c, seg, label_cat, regs, tm, (H, W))
+        pts, lab, pix, region_pts, region_masks, region_conf, n_inferred = parts
+        omask = np.zeros(H * W, bool)
+        omask[pix[pix >= 0]] = True
+        tm["total"] = 1e3 * (time.perf_counter() - t0)
+        conf = float(probs[k][names.index(label_cat)])
+        pred_name = names[int(np.argmax(probs[k]))]
+        msg = (f"{label_cat} ({conf:.2f}) with {len(pts)} points, {len(regs)} region(s) ("
+               + ", ".join(f"{r.part or 'object'}{' ' + r.split if r.split else ''} {rc:.2f}"
+                           for r, rc in zip(regs, region_conf)) + ")")
+        if n_inferred:
+            msg += f"; {n_inferred} points of an unseen instance inferred by symmetry"
+        if n_merged:
+            msg += f"; {n_merged} points of fragments resting on nothing joined to the {label_cat}"
+        if pred_name != label_cat:
+            msg += f"; the network's best guess was {pred_name} ({float(probs[k].max()):.2f})"
+        return GroundingResult(Status.SUCCESS, msg, label_cat, conf, pts.astype(np.float32),
+                               [p.astype(np.float32) for p in region_pts], omask.reshape(H, W),
+                               region_masks, lab, tm, len(insts), region_conf)
+
+    def _parts(self, c, seg, label_cat: str, regs, tm: dict, shape):
+        """The part network and the regions on cluster ``c``: ``(points, labels, pixels,
+        region points, region masks, region confidences, points inferred)``; raises
+        GraspNodesError (UNKNOWN_OBJECT, NO_PART) as :meth:`ground` reports them."""
+        H, W = shape
         t = time.perf_counter()
         pred = self.predictor.predict(c.points, c.colors, seg.table_height, label_cat)
         tm["parts"] = 1e3 * (time.perf_counter() - t)
@@ -156,22 +191,18 @@ class Grounder:
             m = np.zeros(H * W, bool)
             m[pix[idx][pix[idx] >= 0]] = True
             region_masks.append(m.reshape(H, W))
-        omask = np.zeros(H * W, bool)
-        omask[pix[pix >= 0]] = True
         tm["regions"] = 1e3 * (time.perf_counter() - t)
-        tm["total"] = 1e3 * (time.perf_counter() - t0)
-        conf = float(probs[k][names.index(label_cat)])
-        pred_name = names[int(np.argmax(probs[k]))]
-        msg = (f"{label_cat} ({conf:.2f}) with {len(pts)} points, {len(regs)} region(s) ("
-               + ", ".join(f"{r.part or 'object'}{' ' + r.split if r.split else ''} {rc:.2f}"
-                           for r, rc in zip(regs, region_conf)) + ")")
-        if n_inferred:
-            msg += f"; {n_inferred} points of an unseen instance inferred by symmetry"
-        if pred_name != label_cat:
-            msg += f"; the network's best guess was {pred_name} ({float(probs[k].max()):.2f})"
-        return GroundingResult(Status.SUCCESS, msg, label_cat, conf, pts.astype(np.float32),
-                               [p.astype(np.float32) for p in region_pts], omask.reshape(H, W),
-                               region_masks, lab, tm, len(insts), region_conf)
+        return pts, lab, pix, region_pts, region_masks, region_conf, n_inferred
+
+    def _with_floating_fragments(self, seg, c):
+        """Cluster ``c`` with the fragments that rest on nothing merged into it
+        (:func:`grasp_nodes.grounding.segment.merge_floating_fragments`), or None when none is."""
+        if not self.seg_cfg.float_gap_m > 0:
+            return None
+        merged = merge_floating_fragments(seg.clusters, seg.plane, self.seg_cfg.float_lift_m, self.seg_cfg.float_gap_m)
+        first = c.pixels[0]
+        whole = next((m for m in merged if first in m.pixels), None)
+        return whole if whole is not None and len(whole.pixels) > len(c.pixels) else None
 
     def _inliers(self, points, obj_mask, max_points: int = 20000):
         """Statistical outlier removal on the object's points (large clusters, which the

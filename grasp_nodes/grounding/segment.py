@@ -28,8 +28,10 @@ class SegmentConfig:
     distance). voxel_m: clustering voxel (26-connected voxels join). min_points: smaller
     clusters are dropped. max_height_m: points higher above the table are ignored.
     float_lift_m / float_gap_m: a cluster whose lowest point is more than float_lift_m above
-    the table rests on nothing; it is merged into the nearest resting cluster when the two
-    come within float_gap_m and it is small beside it (:func:`merge_floating_fragments`; float_gap_m 0 turns it off)."""
+    the table rests on nothing; where the target's cluster lacks a requested part, the grounder
+    merges such fragments into the nearest resting cluster when the two come within
+    float_gap_m and the fragment is small beside it (:func:`merge_floating_fragments`;
+    float_gap_m 0 turns it off)."""
     ransac_iters: int = 150
     ransac_sample: int = 3000
     plane_inlier_m: float = 0.008
@@ -299,7 +301,6 @@ def segment_frame(depth: np.ndarray, color: np.ndarray, camera: CameraConfig,
             members = k[order[starts[c]:starts[c + 1]]]
             clusters.append(Cluster(pts[members], idx[members], rgb[members]))
     clusters = merge_footprint_fragments(clusters, cfg.min_points)
-    clusters = merge_floating_fragments(clusters, plane, cfg.float_lift_m, cfg.float_gap_m)
     # table height under the camera's view centre (for a tilted plane: at the cloud centroid xy)
     cxy = pts[:, :2].mean(0)
     zt = float(-(plane[3] + plane[0] * cxy[0] + plane[1] * cxy[1]) / plane[2])

@@ -105,22 +105,30 @@ def test_resting_clusters_and_gap_zero_are_left_alone():
         SegmentConfig(float_gap_m=-0.01).validate()
 
 
-def test_kettle_handle_seen_over_its_body_joins_the_kettle():
+def test_kettle_handle_seen_over_its_body_joins_the_kettle(grounder):
     # development scene 101 of the kettle task (not a benchmark scene): the body hides where the
-    # loop joins it, and the loop is a cluster of its own 19 mm from the body's
+    # loop joins it, and the loop is a cluster of its own 19 mm from the body's. The grounder
+    # joins it when the kettle's cluster has no handle; segmentation alone leaves it apart
+    from dataclasses import replace as dc_replace
+
     from grasp_nodes.bench.tasks import paper_scene, scene_seed
     sc = paper_scene("kettle", 101, CELL)
     f = render_frame(sc, CELL.camera, rng=np.random.default_rng(scene_seed("kettle", 101)))
     handle = np.flatnonzero(((f.instance == 1) & (f.part == sc.objects[0].part_label("handle"))).ravel())
     kettle = np.flatnonzero(f.instance.ravel() == 1)
-
-    def share(cfg):
-        seg = segment_frame(f.depth, f.color, CELL.camera, f.T_base_camera, cfg)
-        best = max(seg.clusters, key=lambda c: len(np.intersect1d(c.pixels, kettle)))
-        assert np.isin(best.pixels, kettle).mean() > 0.99
-        return np.isin(handle, best.pixels).mean()
-    assert share(SegmentConfig(float_gap_m=0.0)) < 0.2
-    assert share(SegmentConfig()) > 0.6
+    seg = segment_frame(f.depth, f.color, CELL.camera, f.T_base_camera)
+    best = max(seg.clusters, key=lambda c: len(np.intersect1d(c.pixels, kettle)))
+    assert np.isin(handle, best.pixels).mean() < 0.2
+    res = grounder.ground(f.color, f.depth, CELL.camera, f.T_base_camera, "kettle", regions=[RegionRequest("handle")])
+    assert res.ok, res.message
+    assert "resting on nothing joined" in res.message
+    assert np.isin(np.flatnonzero(res.region_masks[0].ravel()), handle).mean() > 0.8
+    assert np.isin(handle, np.flatnonzero(res.region_masks[0].ravel())).mean() > 0.5
+    assert np.isin(np.flatnonzero(res.object_mask.ravel()), kettle).mean() > 0.99
+    off = Grounder(predictor=grounder.predictor, matcher=grounder.matcher,
+                   seg_cfg=dc_replace(grounder.seg_cfg, float_gap_m=0.0), table_height_hint=CELL.table.height_m)
+    r = off.ground(f.color, f.depth, CELL.camera, f.T_base_camera, "kettle", regions=[RegionRequest("handle")])
+    assert r.status == Status.NO_PART
 
 
 def test_voxel_components_separates_blobs():
