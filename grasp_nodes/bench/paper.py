@@ -377,8 +377,15 @@ ABLATION_CONFIG: dict[str, dict] = {
 }
 
 
-#: The methods that replace a stage of the shipped planner (:func:`_method_planner`).
-STAGE_METHODS = ("ours_gt", "unconstrained", "antipodal", "fps_knn")
+#: The methods that replace a stage of the shipped planner: the _MethodStages keywords each
+#: one builds for a trial (scene, frame, seed).
+STAGE_KW = {
+    "ours_gt": lambda scene, frame, seed: dict(ground=_gt_ground(scene, frame)),
+    "unconstrained": lambda scene, frame, seed: dict(mode="unconstrained"),
+    "antipodal": lambda scene, frame, seed: dict(generate=_antipodal_generator(scene.table_height)),
+    "fps_knn": lambda scene, frame, seed: dict(ground=_fps_knn_ground(seed), select=_simple_select),
+}
+STAGE_METHODS = tuple(STAGE_KW)
 
 
 def _method_planner(m: str, base, memo: dict, scene, frame, seed: int):
@@ -389,11 +396,8 @@ def _method_planner(m: str, base, memo: dict, scene, frame, seed: int):
     planner = _CTX["planner"].with_config(seed=seed, **ABLATION_CONFIG.get(m, {}))
     if m in BASELINES and not _baseline(m).available():
         raise RuntimeError(f"baseline {m!r} is not installed: run `make baselines` (docs/baselines.md)")
-    kw = dict(generate=_baseline(m).generator(_CTX["gripper"], scene.table_height)) if m in BASELINES else {
-          "ours_gt": dict(ground=_gt_ground(scene, frame)),
-          "unconstrained": dict(mode="unconstrained"),
-          "antipodal": dict(generate=_antipodal_generator(scene.table_height)),
-          "fps_knn": dict(ground=_fps_knn_ground(seed), select=_simple_select)}.get(m, {})
+    kw = dict(generate=_baseline(m).generator(_CTX["gripper"], scene.table_height)) if m in BASELINES else \
+        STAGE_KW[m](scene, frame, seed) if m in STAGE_KW else {}
     from ..planning.pipeline import Planner
     return Planner(planner.cfg, _MethodStages(base, memo, **kw), planner.gripper)
 

@@ -175,6 +175,12 @@ def _hull(xy: np.ndarray, grow_m: float):
         return None
 
 
+def _join(parts: list[Cluster]) -> Cluster:
+    """One cluster of ``parts``' points, pixels and colours, in that order."""
+    return Cluster(np.concatenate([p.points for p in parts]), np.concatenate([p.pixels for p in parts]),
+                   np.concatenate([p.colors for p in parts]))
+
+
 def merge_footprint_fragments(clusters: list[Cluster], min_points: int,
                               inside_frac: float = 0.3, grow_m: float = 0.004) -> list[Cluster]:
     """Objects rest on the table with disjoint footprints (at least about 1 cm apart), and
@@ -207,10 +213,7 @@ def merge_footprint_fragments(clusters: list[Cluster], min_points: int,
             out.append(c)
             hulls.append(hc)
             continue
-        a = out[target]
-        out[target] = Cluster(np.concatenate([a.points, c.points]),
-                              np.concatenate([a.pixels, c.pixels]),
-                              np.concatenate([a.colors, c.colors]))
+        out[target] = _join([out[target], c])
         hulls[target] = _hull(out[target].points[:, :2], grow_m)
     return sorted(out, key=lambda c: -len(c.pixels))
 
@@ -252,9 +255,7 @@ def merge_floating_fragments(clusters: list[Cluster], plane: np.ndarray, lift_m:
         if j in gone:
             continue
         parts = [c] + [clusters[k] for k in into.get(j, [])]
-        out.append(c if len(parts) == 1 else Cluster(np.concatenate([p.points for p in parts]),
-                                                     np.concatenate([p.pixels for p in parts]),
-                                                     np.concatenate([p.colors for p in parts])))
+        out.append(c if len(parts) == 1 else _join(parts))
     return sorted(out, key=lambda c: -len(c.pixels))
 
 

@@ -64,9 +64,9 @@ from ..kinematics.ik import TargetSolution
 from ..parsing.result import ParseResult, Region
 from ..status import GraspNodesError, Status
 from ..vocabulary import Vocabulary, load_vocabulary
-from .pairs import GRAVITY, Candidates, reachable_order
+from .pairs import Candidates, reachable_order
 from .com_prior import load_com_priors, part_com
-from .single import WEIGHT_MODELS, screen_order
+from .single import WEIGHT_MODELS, predicted_load_ratio, screen_order
 
 ARMS = ("left", "right")
 
@@ -490,14 +490,11 @@ class Planner:
 
     def _short_of_weight(self, cands: ArmCandidates, cloud, com, mass_kg: float) -> bool:
         """Whether every candidate's predicted load ratio (the weight ``mass_kg`` at ``com``,
-        default the cloud's footprint estimate; :func:`grasp_nodes.grasping.quality.pinch_load_ratio`)
-        is at least ``roll_gate_ratio`` (False when the gate is off)."""
+        default the cloud's footprint estimate; :func:`grasp_nodes.planning.single.predicted_load_ratio`,
+        the screen's order) is at least ``roll_gate_ratio`` (False when the gate is off)."""
         if not self.cfg.roll_gate_ratio > 0 or not len(cands):
             return False
-        from ..grasping.cloud import estimate_com
-        from ..grasping.quality import pinch_load_ratio
-        c = estimate_com(np.asarray(cloud, float)) if com is None else com
-        r = pinch_load_ratio(cands.poses, c, mass_kg * GRAVITY, self.gripper.grip_force, self.gripper.friction)
+        r = predicted_load_ratio(cands.poses, cloud, self.gripper, mass_kg, com)
         return bool(np.min(r) >= self.cfg.roll_gate_ratio)
 
     def _with_rolls(self, arm: str, cands: ArmCandidates, grounded: Grounded, cloud=None) -> ArmCandidates:

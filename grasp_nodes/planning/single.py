@@ -26,7 +26,7 @@ from ..grasping.quality import FC_EPS, pinch_load_ratio
 from ..gripper import GripperModel
 from .pairs import GRAVITY, pair_load_factor, reachable_order
 
-__all__ = ["screen_tiers", "screen_order"]
+__all__ = ["screen_tiers", "screen_order", "predicted_load_ratio"]
 
 
 def screen_tiers(poses, widths, cloud, gripper: GripperModel, table_z: float | None = None,
@@ -47,6 +47,16 @@ def screen_tiers(poses, widths, cloud, gripper: GripperModel, table_z: float | N
         if len(c.points) == 2 and cloud_epsilon(c.points, c.normals, frame, friction) > FC_EPS:
             tiers[i] = 0
     return tiers
+
+
+def predicted_load_ratio(poses, cloud, gripper: GripperModel, mass_kg: float, com=None) -> np.ndarray:
+    """(N,) :func:`grasp_nodes.grasping.quality.pinch_load_ratio` of ``mass_kg`` at ``com``
+    (default the cloud's footprint estimate, :func:`grasp_nodes.grasping.cloud.estimate_com`)
+    for the grasps ``poses``, with the gripper's grip force and friction: below 1 a grasp is
+    predicted to carry the weight."""
+    c = estimate_com(np.asarray(cloud, float)) if com is None else np.asarray(com, float).reshape(3)
+    return pinch_load_ratio(np.asarray(poses, float).reshape(-1, 4, 4), c, mass_kg * GRAVITY,
+                            gripper.grip_force, gripper.friction)
 
 
 #: How the single-arm screen orders candidates by weight (PlannerConfig.weight_model):
@@ -92,7 +102,7 @@ def screen_order(poses, widths, cloud, gripper: GripperModel, table_z: float | N
     com = estimate_com(cloud) if com is None else np.asarray(com, float).reshape(3)
     if weight_model == "torque":
         # the ratio of what the weight's torque asks to what the pinch carries: lower is better
-        cost = pinch_load_ratio(P, com, mass_kg * GRAVITY, gripper.grip_force, gripper.friction)
+        cost = predicted_load_ratio(P, cloud, gripper, mass_kg, com)
     else:
         # (bucketed below as floor(-carry * 10): a tenth's edge falls in the lower bucket, where
         # sessions 4-6 bucketed -floor(carry * 10); the `lp` figures in bench paper are this order)
