@@ -1,4 +1,5 @@
-"""Roll variants of grasps on a bar-like part: the same contacts, other closing directions.
+"""Variants of generated grasps that the planner's cloud checks can accept: rolled about the bar
+they hold (other closing directions), or slid along the pads (the same closing on the part alone).
 
 A pinch on a handle carries the weight's torque with its pads' spin capacity about the closing
 axis and with the jaws' couple about the axes across it (:func:`grasp_nodes.grasping.quality.
@@ -12,8 +13,11 @@ the torque across its jaws instead.
 :func:`roll_variants` makes those rolled copies from what the robot sees: the bar's axis is the
 principal direction of the part cloud near the grasp (PCA; a part section that is not elongated
 gets none), the pivot the local points' centroid. :func:`checked_roll_variants` keeps the
-variants that the planner's own cloud checks accept: the gripper free of the observed cloud and above the table at that opening, both fingers' contacts on the part
-cloud. Poses are T_base_grasp (z up), metres.
+variants that the planner's own cloud checks accept (:func:`on_part_free`): the gripper free of
+the observed cloud and above the table at that opening, both fingers' contacts on the part
+cloud. :func:`slide_variants` moves a grasp whose finger would meet the rest of the object first
+(a 42 mm pad on a mug's handle reaches its wall) along its pads' width or back along its
+approach, the smallest shift that passes the same checks. Poses are T_base_grasp (z up), metres.
 """
 from __future__ import annotations
 
@@ -21,7 +25,9 @@ import numpy as np
 
 from .cloud import cloud_collision_free, cloud_index, grasp_widths, part_contact_mask
 
-__all__ = ["roll_variants", "checked_roll_variants", "ROLL_ANGLES", "BAR_RADIUS", "BAR_ELONGATION"]
+__all__ = ["roll_variants", "checked_roll_variants", "slide_variants", "on_part_free", "bar_face_alignment",
+           "section_radius", "SECTION_WINDOW", "ROUND_RADIUS", "ROLL_ANGLES",
+           "BAR_RADIUS", "BAR_ELONGATION", "SLIDE_SHIFTS"]
 
 #: Roll angles (rad) about the bar's axis tried per grasp.
 ROLL_ANGLES = tuple(np.deg2rad(a) for a in (-90.0, -60.0, -30.0, 30.0, 60.0, 90.0))
@@ -32,6 +38,24 @@ BAR_RADIUS = 0.03
 #: the second (in a 30 mm sphere: a round 20 mm handle about 5, a 26 mm one about 3, a patch
 #: of a flat wall about 1).
 BAR_ELONGATION = 2.0
+#: The bar's cross-section is measured on the part points within this distance of the grasp
+#: centre (m): a 30 mm slice, short enough that a kettle's loop is straight over it.
+SECTION_WINDOW = 0.015
+#: A bar whose seen cross-sections fit a median radius above this (m) is flat: a round handle is
+#: 6-16 mm in radius (a pot's tube to a hammer's shaft), a flat bar's seen face fits metres.
+ROUND_RADIUS = 0.025
+
+
+def _slide_shifts() -> np.ndarray:
+    along = [0.0] + [s * d for d in (0.004, 0.008, 0.012, 0.016, 0.020) for s in (1.0, -1.0)]
+    out = [(y, -b) for b in (0.0, 0.005, 0.010) for y in along if (y, b) != (0.0, 0.0)]
+    return np.array(sorted(out, key=lambda t: np.hypot(*t)), float)
+
+
+#: Shifts (m) tried by :func:`slide_variants`, in the grasp frame: (along the pads' width, grasp
+#: y; along the approach, grasp z, backing out only), smallest first. Up to 20 mm along the pad
+#: (half its 42 mm width) and 10 mm back.
+SLIDE_SHIFTS = _slide_shifts()
 
 
 def _rotation(axis: np.ndarray, angle: float) -> np.ndarray:
@@ -47,21 +71,8 @@ def roll_variants(poses, part_cloud, angles=ROLL_ANGLES, radius: float = BAR_RAD
     points within ``radius`` of the grasp centre, through their centroid). Grasps whose local
     part section is not a bar (fewer than 8 points, or largest variance < ``elongation`` x the
     second) get no variants."""
-    P = np.asarray(poses, float).reshape(-1, 4, 4)
-    part = np.asarray(part_cloud, float).reshape(-1, 3)
     out, src = [], []
-    if len(P) == 0 or len(part) < 8:
-        return np.zeros((0, 4, 4)), np.zeros(0, np.int64)
-    tree = cloud_index(part)[0]
-    for i, T in enumerate(P):
-        idx = tree.query_ball_point(T[:3, 3], radius)
-        if len(idx) < 8:
-            continue
-        Q = part[idx]
-        c = Q.mean(0)
-        evals, evecs = np.linalg.eigh(np.cov((Q - c).T))
-        if evals[2] < elongation * max(evals[1], 1e-12):
-            continue
+    for i, T, c, evecs in _bar_sections(poses, part_cloud, radius, elongation):
         axis = evecs[:, 2]
         for a in angles:
             R = _rotation(axis, float(a))
@@ -75,6 +86,79 @@ def roll_variants(poses, part_cloud, angles=ROLL_ANGLES, radius: float = BAR_RAD
     return np.stack(out), np.asarray(src, np.int64)
 
 
+def section_radius(points, axis) -> float:
+    """Radius of curvature (m) of a bar's seen cross-section: ``points`` (K,3) projected on the
+    plane across ``axis``, their depth across the section's width (its in-plane principal
+    directions) fitted by a parabola, whose curvature at the vertex is 1/radius. A round bar's
+    seen arc gives about its radius, a flat face a very large one (inf where flat or fewer than
+    5 points). A parabola, not a circle, because a few millimetres of depth noise on a 15 mm
+    arc would make a circle fit the noise. For a section seen from one side, as a camera sees
+    it: points all round a bar fit no parabola and count as flat."""
+    Q = np.asarray(points, float).reshape(-1, 3)
+    if len(Q) < 5:
+        return float("inf")
+    a = np.asarray(axis, float) / np.linalg.norm(axis)
+    Q = Q - Q.mean(0)
+    Q = Q - np.outer(Q @ a, a)                         # onto the plane across the axis
+    e = np.linalg.svd(Q, full_matrices=False)[2]       # across the width, then the depth
+    u, v = Q @ e[0], Q @ e[1]
+    c2 = np.linalg.lstsq(np.c_[np.ones_like(u), u, u * u], v, rcond=None)[0][2]
+    return float(1.0 / (2.0 * abs(c2))) if abs(c2) > 1e-12 else float("inf")
+
+
+def _bar_sections(poses, part_cloud, radius: float = BAR_RADIUS, elongation: float = BAR_ELONGATION):
+    """(index, pose, centroid, PCA axes (3,3), columns by increasing variance) of each grasp of
+    ``poses`` whose ``part_cloud`` points within ``radius`` of its centre are a bar (at least 8,
+    largest variance at least ``elongation`` x the second)."""
+    P = np.asarray(poses, float).reshape(-1, 4, 4)
+    part = np.asarray(part_cloud, float).reshape(-1, 3)
+    if len(P) == 0 or len(part) < 8:
+        return []
+    tree = cloud_index(part)[0]
+    out = []
+    for i, T in enumerate(P):
+        idx = tree.query_ball_point(T[:3, 3], radius)
+        if len(idx) < 8:
+            continue
+        Q = part[idx]
+        c = Q.mean(0)
+        evals, evecs = np.linalg.eigh(np.cov((Q - c).T))
+        if evals[2] >= elongation * max(evals[1], 1e-12):
+            out.append((i, T, c, evecs))
+    return out
+
+
+def bar_face_alignment(poses, part_cloud, radius: float = BAR_RADIUS, elongation: float = BAR_ELONGATION,
+                       round_radius: float = ROUND_RADIUS) -> np.ndarray:
+    """(N,) |cos| of the angle between each grasp's closing axis and the seen face's normal of
+    the flat bar it holds (the least-variance direction of the :func:`roll_variants` section);
+    NaN where the grasp holds no bar, and for every grasp when the bar is round: the median
+    :func:`section_radius` of the grasps' sections (the part points within
+    :data:`SECTION_WINDOW` of each centre) at most ``round_radius``.
+
+    On a flat bar a pinch closing off its faces meets their edges: on development pan scenes
+    none of the judged grasps whose closing axis stood more than 26 degrees off the seen face's
+    normal held. On a round bar the least-variance direction is the view's, and a pinch may
+    close in any direction across it: there, preferring the view's direction cost the kettle
+    8 of its first 19 development scenes. Noise of a few millimetres moves one point's normal by
+    tens of degrees, the normal of a 60 mm section's hundreds of points by a few; the same noise
+    makes about a third of the pan's flat handles look round (their face's edges roll off), and
+    those get no preference."""
+    P = np.asarray(poses, float).reshape(-1, 4, 4)
+    out = np.full(len(P), np.nan)
+    bars = _bar_sections(P, part_cloud, radius, elongation)
+    if not bars:
+        return out
+    part = np.asarray(part_cloud, float).reshape(-1, 3)
+    tree = cloud_index(part)[0]
+    r = [section_radius(part[tree.query_ball_point(T[:3, 3], SECTION_WINDOW)], evecs[:, 2]) for _, T, _, evecs in bars]
+    if not np.median(r) > round_radius:
+        return out                      # a round bar: no face to be square to
+    for i, T, _, evecs in bars:
+        out[i] = abs(float(evecs[:, 0] @ T[:3, 0]))
+    return out
+
+
 def checked_roll_variants(poses, object_cloud, part_cloud, gripper, table_z: float | None = None,
                           angles=ROLL_ANGLES) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """``(variants, tight openings, source)`` of :func:`roll_variants` that pass the planner's
@@ -86,7 +170,46 @@ def checked_roll_variants(poses, object_cloud, part_cloud, gripper, table_z: flo
         return none
     cloud = np.asarray(object_cloud, float).reshape(-1, 3)
     W = grasp_widths(V, cloud, gripper)       # clamped to the stroke: a bar wider than the
-    ok = cloud_collision_free(V, W, cloud, gripper, table_z)   # stroke leaves points in the fingers
-    if ok.any():
-        ok[ok] = part_contact_mask(V[ok], cloud, np.asarray(part_cloud, float), gripper)
+    ok = on_part_free(V, W, cloud, part_cloud, gripper, table_z)   # stroke leaves points in the fingers
     return V[ok], W[ok], src[ok]
+
+
+def on_part_free(poses, widths, object_cloud, part_cloud, gripper, table_z: float | None = None) -> np.ndarray:
+    """(N,) True where the gripper at ``poses`` opened to ``widths`` is free of ``object_cloud``
+    (and above ``table_z``) and both fingers' contacts lie on ``part_cloud``: the grasps the
+    single-arm screen puts first."""
+    P = np.asarray(poses, float).reshape(-1, 4, 4)
+    cloud = np.asarray(object_cloud, float).reshape(-1, 3)
+    ok = cloud_collision_free(P, widths, cloud, gripper, table_z)
+    if ok.any():
+        ok[ok] = part_contact_mask(P[ok], cloud, np.asarray(part_cloud, float), gripper)
+    return ok
+
+
+def slide_variants(poses, object_cloud, part_cloud, gripper, table_z: float | None = None,
+                   shifts=SLIDE_SHIFTS) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """``(variants, tight openings, source)``: for each grasp of ``poses`` (N,4,4) that is not
+    :func:`on_part_free` at its tight opening, the same grasp translated by the smallest of
+    ``shifts`` (K,2: along its pads' width, along its approach) that is. A pad is 42 mm wide: on
+    a small part beside a larger body (a mug's handle by its wall) a finger closing on the part
+    can meet the body first; slid along the pad, or backed out, the same grasp meets only the
+    part. At most one variant per grasp; grasps already on the part get none."""
+    P = np.asarray(poses, float).reshape(-1, 4, 4)
+    cloud = np.asarray(object_cloud, float).reshape(-1, 3)
+    part = np.asarray(part_cloud, float).reshape(-1, 3)
+    S = np.asarray(shifts, float).reshape(-1, 2)
+    none = np.zeros((0, 4, 4)), np.zeros(0), np.zeros(0, np.int64)
+    if len(P) == 0 or len(part) < 2 or len(S) == 0:
+        return none
+    todo = np.flatnonzero(~on_part_free(P, grasp_widths(P, cloud, gripper), cloud, part, gripper, table_z))
+    if len(todo) == 0:
+        return none
+    V = np.repeat(P[todo], len(S), axis=0)                      # (len(todo) * K, 4, 4)
+    d = np.tile(S, (len(todo), 1))
+    V[:, :3, 3] += V[:, :3, 1] * d[:, :1] + V[:, :3, 2] * d[:, 1:]
+    W = grasp_widths(V, cloud, gripper)
+    ok = on_part_free(V, W, cloud, part, gripper, table_z).reshape(len(todo), len(S))
+    has = ok.any(1)
+    first = ok.argmax(1)[has]                                   # the smallest passing shift
+    pick = np.flatnonzero(has) * len(S) + first
+    return V[pick], W[pick], todo[has].astype(np.int64)

@@ -58,7 +58,7 @@ import numpy as np
 from ..cellconfig import cell_parameters
 from ..grasping.cloud import centre_on_cloud, commanded_openings, sink_on_cloud
 from ..grasping.completion import revolve_complete
-from ..grasping.refine import checked_roll_variants
+from ..grasping.refine import checked_roll_variants, on_part_free, slide_variants
 from ..gripper import GripperModel
 from ..kinematics.ik import TargetSolution
 from ..parsing.result import ParseResult, Region
@@ -101,6 +101,13 @@ class PlannerConfig:
                                       # roll variants when no generated candidate's predicted load ratio
                                       # (grasping.quality.pinch_load_ratio) is below this, i.e. none is
                                       # predicted to carry the weight (0 = never)
+    face_align_cos: float = 0.9       # single arm, with complete_body: a pinch on a flat bar closing more
+                                      # than arccos(this) (26 deg) off the bar's seen face's normal comes
+                                      # after the others in its screen tier (grasping.refine.
+                                      # bar_face_alignment, planning.single.screen_order; 0 = off)
+    slide_off_part: bool = True       # single arm, with complete_body: when no candidate is free of the
+                                      # cloud with both fingers' contacts on the part, add each one slid
+                                      # along its pads or backed out until it is (grasping.refine)
     table_z: float = -0.18            # table top, base z (the single-arm screen's floor)
     max_frame_age_s: float = 1.0      # ground only on a frame that arrived at most this long ago
                                       # (0 = any age); a stale or missing camera is NO_DATA
@@ -134,6 +141,8 @@ class PlannerConfig:
             raise ValueError("collision_margin_m must be in [0, 0.5) m and table_z finite")
         if self.weight_model not in WEIGHT_MODELS:
             raise ValueError(f"weight_model must be one of {WEIGHT_MODELS}, got {self.weight_model!r}")
+        if not 0 <= self.face_align_cos <= 1:
+            raise ValueError(f"face_align_cos must be in [0, 1], got {self.face_align_cos}")
         if not 0 <= self.roll_gate_ratio < 100:
             raise ValueError(f"roll_gate_ratio must be in [0, 100), got {self.roll_gate_ratio}")
         if not 0 <= self.max_frame_age_s <= 3600:
@@ -462,10 +471,14 @@ class Planner:
                     cands = self._stage(res, "screen", "generate", dl,
                                         lambda: self._with_rolls(arm, cands, grounded, cloud))
                 part = grounded.region_points[0] if self.cfg.complete_body and len(grounded.region_points[0]) else None
+                if self.cfg.slide_off_part and part is not None and not on_part_free(
+                        cands.poses, cands.widths, cloud, part, self.gripper, self.cfg.table_z).any():
+                    cands = self._stage(res, "screen", "generate", dl,
+                                        lambda: self._with_slides(arm, cands, part, cloud))
                 cands = cands.take(self._stage(res, "screen", "generate", dl, lambda: screen_order(
                     cands.poses, cands.widths, cloud, self.gripper, self.cfg.table_z,
                     mass_kg=mass, weight_model=self.cfg.weight_model, com=com, fc_first=self.cfg.fc_first,
-                    part_cloud=part)))
+                    part_cloud=part, face_align_cos=self.cfg.face_align_cos)))
             for i in range(min(len(cands), self.cfg.max_ik_attempts)):
                 sol = self._stage(res, "ik", "ik", dl, lambda: self.stages.solve_ik(
                     [(arm, cands.poses[i])], self.cfg.pregrasp_offset_m, dl))[0]
@@ -499,14 +512,24 @@ class Planner:
 
     def _with_rolls(self, arm: str, cands: ArmCandidates, grounded: Grounded, cloud=None) -> ArmCandidates:
         """``cands`` followed by their roll variants that pass the cloud checks
-        (:func:`grasp_nodes.grasping.refine.checked_roll_variants`) and, as the generated ones
-        did, the reach bound and the commanded opening; a variant keeps its source's energies
-        and score."""
+        (:func:`grasp_nodes.grasping.refine.checked_roll_variants`), as :meth:`_with_variants`."""
         part = grounded.region_points[0]
         if len(part) < 8:
             return cands
         cloud = grounded.object_points if cloud is None else cloud
         V, W, src = checked_roll_variants(cands.poses, cloud, part, self.gripper, self.cfg.table_z)
+        return self._with_variants(arm, cands, V, W, src, cloud)
+
+    def _with_slides(self, arm: str, cands: ArmCandidates, part, cloud) -> ArmCandidates:
+        """``cands`` followed by the slid copies of those off the part
+        (:func:`grasp_nodes.grasping.refine.slide_variants`), as :meth:`_with_variants`."""
+        V, W, src = slide_variants(cands.poses, cloud, part, self.gripper, self.cfg.table_z)
+        return self._with_variants(arm, cands, V, W, src, cloud)
+
+    def _with_variants(self, arm: str, cands: ArmCandidates, V, W, src, cloud) -> ArmCandidates:
+        """``cands`` followed by the variants ``V`` (tight openings ``W``) of the candidates
+        ``src`` that pass, as the generated ones did, the reach bound, with the commanded
+        opening; a variant keeps its source's energies and score."""
         if len(V) and self.cfg.reach_filter:
             keep = self._reach().within(arm, V, self.cfg.pregrasp_offset_m)
             V, W, src = V[keep], W[keep], src[keep]

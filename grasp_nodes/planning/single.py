@@ -23,6 +23,7 @@ import numpy as np
 from ..grasping.cloud import (cloud_collision_free, cloud_contacts, cloud_epsilon, cloud_index, estimate_com,
                              part_contact_mask, wrench_frame)
 from ..grasping.quality import FC_EPS, pinch_load_ratio
+from ..grasping.refine import bar_face_alignment
 from ..gripper import GripperModel
 from .pairs import GRAVITY, pair_load_factor, reachable_order
 
@@ -68,7 +69,7 @@ WEIGHT_MODELS = ("torque", "lp")
 
 def screen_order(poses, widths, cloud, gripper: GripperModel, table_z: float | None = None, friction: float = 0.8,
                  mass_kg: float = 0.0, min_load_factor: float = 1.5, weight_model: str = "torque",
-                 com=None, fc_first: bool = False, part_cloud=None) -> np.ndarray:
+                 com=None, fc_first: bool = False, part_cloud=None, face_align_cos: float = 0.0) -> np.ndarray:
     """The order in which the planner tries single-arm candidates: collision-free on the cloud
     first (:func:`screen_tiers` 0 and 1; with ``fc_first`` the force-closed tier 0 before tier
     1, the order of sessions 2-6), then (``mass_kg`` > 0: physics-aware) by how well the grasp carries the weight ``mass_kg``
@@ -79,7 +80,11 @@ def screen_order(poses, widths, cloud, gripper: GripperModel, table_z: float | N
     (default: the cloud's footprint estimate, :func:`grasp_nodes.grasping.cloud.estimate_com`).
     ``part_cloud``: the requested part's points; a collision-free candidate whose fingers'
     contacts on ``cloud`` are not both on it (:func:`grasp_nodes.grasping.cloud.part_contact_mask`)
-    comes after the collision-free ones that are, before those in collision."""
+    comes after the collision-free ones that are, before those in collision.
+    ``face_align_cos`` > 0 (with ``part_cloud``): within each tier, a grasp on a bar whose closing
+    axis stands off the bar's seen face by more than its arccos
+    (:func:`grasp_nodes.grasping.refine.bar_face_alignment` below it) comes after the others,
+    before the weight's order."""
     if weight_model not in WEIGHT_MODELS:
         raise ValueError(f"weight_model must be one of {WEIGHT_MODELS}, got {weight_model!r}")
     P = np.asarray(poses, float).reshape(-1, 4, 4)
@@ -95,9 +100,12 @@ def screen_order(poses, widths, cloud, gripper: GripperModel, table_z: float | N
             on[free] = part_contact_mask(P[free], np.asarray(cloud, float), np.asarray(part_cloud, float), gripper)
         tiers = np.where(tiers == 2, 3, tiers)                       # collisions last
         tiers = np.where(free & ~on, 2, tiers).astype(np.int8)      # then the off-part ones
+    off_face = np.zeros(len(P), bool)
+    if face_align_cos > 0 and part_cloud is not None and len(part_cloud):
+        off_face = bar_face_alignment(P, part_cloud) < face_align_cos        # NaN (no bar): False
     base = reachable_order(P, tiers)
     if not mass_kg > 0:
-        return base
+        return base[np.argsort(off_face[base], kind="stable")]
     cloud = np.asarray(cloud, float)
     com = estimate_com(cloud) if com is None else np.asarray(com, float).reshape(3)
     if weight_model == "torque":
@@ -115,5 +123,6 @@ def screen_order(poses, widths, cloud, gripper: GripperModel, table_z: float | N
         cost = -carry
     rank = np.empty(len(P), int)
     rank[base] = np.arange(len(P))
-    # tier first, then the weight (in steps of 0.1: near-equal loads keep the rank)
-    return np.lexsort((rank, np.floor(cost * 10 + 1e-9), tiers))
+    # tier first, then (face_align_cos) the pinches square to a bar's face, then the weight (in
+    # steps of 0.1: near-equal loads keep the rank)
+    return np.lexsort((rank, np.floor(cost * 10 + 1e-9), off_face, tiers))

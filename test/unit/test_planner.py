@@ -507,3 +507,52 @@ def test_the_plan_adds_roll_variants_when_the_gate_opens(monkeypatch, gate):
     cfg = replace(CFG, screen_single=True, roll_gate_ratio=gate, reach_filter=False, sink=False, centre=False)
     assert Planner(cfg, st, G).plan("x").ok
     assert calls == ([3] if gate else [])
+
+
+@pytest.mark.parametrize("slide", [False, True])
+def test_slid_copies_are_added_only_when_no_candidate_is_free_on_the_part(monkeypatch, slide):
+    import grasp_nodes.planning.pipeline as pl
+    calls, free_on = [], {"v": False}
+
+    def slides(self, arm, c, part, cloud):
+        calls.append(len(c))
+        return c
+    monkeypatch.setattr(Planner, "_with_slides", slides)
+    monkeypatch.setattr(pl, "on_part_free", lambda P, *a, **k: np.full(len(P), free_on["v"]))
+    st = Scripted(single(), grounded(0.0), gen=lambda a, r, s: cands(3), ik=lambda a, T: True)
+    cfg = replace(CFG, screen_single=True, slide_off_part=slide, roll_gate_ratio=0.0, reach_filter=False,
+                  sink=False, centre=False)
+    assert Planner(cfg, st, G).plan("x").ok
+    assert calls == ([3] if slide else [])
+    free_on["v"] = True                       # a candidate already passes: nothing is slid
+    calls.clear()
+    assert Planner(cfg, st, G).plan("x").ok and calls == []
+
+
+def test_slid_copies_follow_their_sources_and_keep_their_scores(monkeypatch):
+    import grasp_nodes.planning.pipeline as pl
+    c = cands(3)
+    V = c.poses[[2]].copy()
+    V[:, 0, 3] += 0.008
+    monkeypatch.setattr(pl, "slide_variants", lambda P, *a, **k: (V, np.array([0.03]), np.array([2])))
+    p = Planner(replace(CFG, reach_filter=False, open_wide=False), Scripted(single(), grounded(0.0)), G)
+    out = p._with_slides("left", c, np.zeros((10, 3)), np.zeros((10, 3)))
+    assert len(out) == 4 and np.allclose(out.poses[3], V[0]) and out.widths[3] == 0.03
+    assert out.global_energy[3] == c.global_energy[2] and out.part_energy[3] == c.part_energy[2]
+
+
+@pytest.mark.parametrize("cos", [0.0, 0.9])
+def test_face_preference_reaches_the_screen(monkeypatch, cos):
+    import grasp_nodes.planning.pipeline as pl
+    seen = []
+    real = pl.screen_order
+
+    def spy(*a, **k):
+        seen.append(k.get("face_align_cos"))
+        return real(*a, **k)
+    monkeypatch.setattr(pl, "screen_order", spy)
+    st = Scripted(single(), grounded(0.0), gen=lambda a, r, s: cands(3), ik=lambda a, T: True)
+    cfg = replace(CFG, screen_single=True, face_align_cos=cos, reach_filter=False, sink=False, centre=False)
+    assert Planner(cfg, st, G).plan("x").ok and seen == [cos]
+    with pytest.raises(ValueError):
+        replace(CFG, face_align_cos=1.5).validate()
