@@ -21,9 +21,9 @@ Parse and grounding run once per trial and every method gets the same scene, par
   off: no revolved-body completion, ``grasping.completion``);
 * ``ours_roll`` (single): the candidates and their roll variants about the bar they hold
   (``roll_variants`` on, ``grasping.refine``), so the weight order can pick the closing direction;
-* ``ours_session13`` (single): session 13's planner: without the preference for pinches square to
-  a flat bar's face (``face_align_cos`` 0) and without the slid copies of candidates off the part
-  (``slide_off_part`` off); ``ours_noface`` and ``ours_noslide`` (ablations) each lever alone;
+* ``ours_session13`` (single): session 13's planner, without the slid copies of candidates off the
+  part (``slide_off_part`` off); ``ours_face`` (ablation): with the preference for pinches square
+  to a flat bar's seen face (``face_align_cos`` 0.9; off in the shipped planner);
 * ``ours_norollgate`` (single): without the roll gate (``roll_gate_ratio`` 0: no roll variants
   even when no candidate is predicted to carry the weight; sessions 9-12's planner);
 * ``ours_noscreen`` (single): the same candidates without the single-arm screen
@@ -85,7 +85,7 @@ DUAL_METHODS = ("ours", "ours_centredualall", "ours_nocentredual", "ours_gt", "f
 #: same scenes and trial code (docs/paper_benchmark.md keeps their last `bench paper` figures).
 SINGLE_ABLATIONS = ("ours_noscreen", "ours_noweight", "ours_lpweight", "ours_footcom", "ours_fcfirst",
                     "ours_tight", "ours_noreach", "ours_nocentre", "ours_nocomplete", "ours_roll",
-                    "ours_norollgate", "ours_noface", "ours_noslide")
+                    "ours_norollgate", "ours_face")
 DUAL_ABLATIONS = ("ours_noweight", "ours_tight", "ours_noreach", "ours_nopairretry", "ours_nocomplete")
 #: External baselines (grasp_nodes.baselines), run where `make baselines` installed them.
 BASELINES = ("cgn", "gpg")
@@ -376,9 +376,8 @@ ABLATION_CONFIG: dict[str, dict] = {
     "ours_complete": dict(complete_body=True),    # single: checks on the revolved-body completion
     "ours_nocomplete": dict(complete_body=False),  # single: on the cloud as seen
     "ours_rollcomplete": dict(roll_variants=True, complete_body=True),
-    "ours_noslide": dict(slide_off_part=False),
-    "ours_noface": dict(face_align_cos=0.0),     # single: no preference for pinches square to a bar's face
-    "ours_session13": dict(face_align_cos=0.0, slide_off_part=False),  # single: session 13's planner   # single: no slid copies when no candidate is on the part
+    "ours_face": dict(face_align_cos=0.9),       # single: pinches square to a flat bar's face first
+    "ours_session13": dict(slide_off_part=False),  # single: session 13's planner (no slid copies)
     "ours_nosink": dict(sink=False),              # single: not sunk along the approach
     "ours_fcfirst": dict(fc_first=True),          # single: force-closed-on-the-cloud first (sessions 2-6)
 }

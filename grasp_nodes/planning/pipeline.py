@@ -101,10 +101,11 @@ class PlannerConfig:
                                       # roll variants when no generated candidate's predicted load ratio
                                       # (grasping.quality.pinch_load_ratio) is below this, i.e. none is
                                       # predicted to carry the weight (0 = never)
-    face_align_cos: float = 0.9       # single arm, with complete_body: a pinch on a flat bar closing more
-                                      # than arccos(this) (26 deg) off the bar's seen face's normal comes
-                                      # after the others in its screen tier (grasping.refine.
-                                      # bar_face_alignment, planning.single.screen_order; 0 = off)
+    face_align_cos: float = 0.0       # single arm, with complete_body: a pinch on a flat bar closing more
+                                      # than arccos(this) off the bar's seen face's normal comes after
+                                      # the others in its screen tier (grasping.refine.bar_face_alignment,
+                                      # planning.single.screen_order; 0 = off; bench paper's ours_face:
+                                      # 0.9, 26 deg, lost the benchmark's knife 4 trials, gained nothing)
     slide_off_part: bool = True       # single arm, with complete_body: when no candidate is free of the
                                       # cloud with both fingers' contacts on the part, add each one slid
                                       # along its pads or backed out until it is (grasping.refine)
