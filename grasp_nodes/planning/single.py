@@ -105,7 +105,7 @@ def screen_order(poses, widths, cloud, gripper: GripperModel, table_z: float | N
         off_face = bar_face_alignment(P, part_cloud) < face_align_cos        # NaN (no bar): False
     base = reachable_order(P, tiers)
     if not mass_kg > 0:
-        return base[np.argsort(off_face[base], kind="stable")]
+        return base[np.lexsort((np.arange(len(base)), off_face[base], tiers[base]))]   # within each tier
     cloud = np.asarray(cloud, float)
     com = estimate_com(cloud) if com is None else np.asarray(com, float).reshape(3)
     if weight_model == "torque":

@@ -210,3 +210,14 @@ def test_slide_shifts_are_smallest_first_and_only_back_out():
     n = np.hypot(SLIDE_SHIFTS[:, 0], SLIDE_SHIFTS[:, 1])
     assert (np.diff(n) >= -1e-12).all() and (SLIDE_SHIFTS[:, 1] <= 0).all()
     assert not ((SLIDE_SHIFTS == 0).all(1)).any() and np.abs(SLIDE_SHIFTS[:, 0]).max() <= 0.021
+
+
+def test_without_a_weight_the_face_preference_stays_within_its_tier(gripper):
+    from grasp_nodes.planning.single import screen_order
+    part = flat_bar(0.08, n=3000)
+    square_in_air = closing_tilted(0.40, 0.0)            # square but touching nothing: a later tier
+    tilted = closing_tilted(0.08, 40.0)                  # on the bar, off its face
+    P = np.stack([square_in_air, tilted])
+    o = screen_order(P, np.full(2, 0.04), part, gripper, part_cloud=part, face_align_cos=0.9)
+    base = screen_order(P, np.full(2, 0.04), part, gripper, part_cloud=part)
+    assert o.tolist() == base.tolist()
