@@ -5,7 +5,9 @@ part_grounding holds a frame of the new bag (by stamp). Each bag's plans are che
 its ground truth: the chosen grasps close on the requested part of the target object (contacts
 on its mesh, rebuilt from the recorded category, seed and pose), the IK solutions reproduce the
 grasp poses, and the grasps are stamped with a frame of this bag. Sampling is stochastic: up to ``PLANS`` plans are
-made and one must pass every check (the measured per-bag rates are in bags/README.md); a bag
+made and one must pass every check (the measured per-bag rates are in bags/README.md: at the
+weakest bag's lowest measured rate, 0.3 correct plans per plan on pot_handles, 16 plans all
+miss with a probability of 0.3 %, 8 plans with 6 %); a bag
 whose task is infeasible for a parallel jaw (expect "refuse") must be refused every time, with
 the reason.
 """
@@ -20,7 +22,7 @@ from grasp_nodes.conversions import pose_to_matrix
 from grasp_nodes.demo import GraphSession
 
 BAGS = ROOT / "bags"
-PLANS = 8
+PLANS = 16
 REFUSALS = 2
 MAX_SUITE_BYTES = 25 * 2**20
 
