@@ -13,10 +13,11 @@ from ..status import GraspNodesError, Status
 from ..vocabulary import Vocabulary, load_vocabulary
 from .model import part_space
 from .regions import RegionRequest, complete_for_requests, region_indices, remove_outliers
-from .segment import SegmentConfig, merge_floating_fragments, segment_frame
+from .segment import SegmentConfig, join_clusters, merge_floating_fragments, near_fragments, segment_frame
 from .select import Instance, ObjectMatcher, select_target
 
 
+OTHER_OBJECT_PROB = 0.9   # a cluster the network gives another category this confidently is another object
 MAX_REGIONS = 8   # regions per request: two arms need at most two; more is a malformed request
 
 
@@ -132,13 +133,26 @@ class Grounder:
         try:
             parts = self._parts(c, seg, label_cat, regs, tm, (H, W))
         except GraspNodesError as e:
-            # a requested part missing from the target's cluster may be a fragment of it that
-            # rests on nothing (a handle loop whose joins the body hides): merge those and retry
-            whole = self._with_floating_fragments(seg, c)
-            if e.status != Status.NO_PART or whole is None:
+            # a requested part missing from the target's cluster may be a fragment of it: one
+            # that rests on nothing (a handle loop whose joins the body hides), else a resting
+            # piece cut off beside it (lost pixels along a thin link): join those and retry
+            if e.status != Status.NO_PART:
                 raise
-            n_merged, c = len(whole.pixels) - len(c.pixels), whole
-            parts = self._parts(c, seg, label_cat, regs, tm, (H, W))
+            parts = None
+            for kind, whole in (("fragments resting on nothing", self._with_floating_fragments(seg, c)),
+                                ("pieces cut off beside it", self._with_near_fragments(seg, k, probs, label_cat))):
+                if whole is None:
+                    continue
+                try:
+                    parts = self._parts(whole, seg, label_cat, regs, tm, (H, W))
+                except GraspNodesError as e2:
+                    if e2.status != Status.NO_PART:
+                        raise
+                    continue
+                n_merged, c, merged_kind = len(whole.pixels) - len(c.pixels), whole, kind
+                break
+            if parts is None:
+                raise e
         pts, lab, pix, region_pts, region_masks, region_conf, n_inferred = parts
         omask = np.zeros(H * W, bool)
         omask[pix[pix >= 0]] = True
@@ -151,7 +165,7 @@ class Grounder:
         if n_inferred:
             msg += f"; {n_inferred} points of an unseen instance inferred by symmetry"
         if n_merged:
-            msg += f"; {n_merged} points of fragments resting on nothing joined to the {label_cat}"
+            msg += f"; {n_merged} points of {merged_kind} joined to the {label_cat}"
         if pred_name != label_cat:
             msg += f"; the network's best guess was {pred_name} ({float(probs[k].max()):.2f})"
         return GroundingResult(Status.SUCCESS, msg, label_cat, conf, pts.astype(np.float32),
@@ -203,6 +217,20 @@ class Grounder:
         first = c.pixels[0]
         whole = next((m for m in merged if first in m.pixels), None)
         return whole if whole is not None and len(whole.pixels) > len(c.pixels) else None
+
+    def _with_near_fragments(self, seg, k: int, probs, label_cat: str):
+        """Cluster ``k`` with the smaller clusters beside it joined
+        (:func:`grasp_nodes.grounding.segment.near_fragments`, within ``split_gap_m``), leaving
+        out those the network takes confidently for another category (top probability at least
+        :data:`OTHER_OBJECT_PROB`); None when there is none."""
+        names = list(self.vocab.category_names)
+        mine = names.index(label_cat)
+
+        def eligible(j):
+            top = int(np.argmax(probs[j]))
+            return top == mine or float(probs[j][top]) < OTHER_OBJECT_PROB
+        near = near_fragments(seg.clusters, k, self.seg_cfg.split_gap_m, eligible)
+        return join_clusters(seg.clusters, k, near) if near else None
 
     def _inliers(self, points, obj_mask, max_points: int = 20000):
         """Statistical outlier removal on the object's points (large clusters, which the

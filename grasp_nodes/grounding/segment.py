@@ -31,7 +31,9 @@ class SegmentConfig:
     the table rests on nothing; where the target's cluster lacks a requested part, the grounder
     merges such fragments into the nearest resting cluster when the two come within
     float_gap_m and the fragment is small beside it (:func:`merge_floating_fragments`;
-    float_gap_m 0 turns it off)."""
+    float_gap_m 0 turns it off). split_gap_m: where the target's cluster still lacks a requested
+    part, the grounder joins the smaller clusters within split_gap_m of it that are not
+    confidently another object (:func:`near_fragments`; 0 turns it off)."""
     ransac_iters: int = 150
     ransac_sample: int = 3000
     plane_inlier_m: float = 0.008
@@ -45,12 +47,15 @@ class SegmentConfig:
     min_points: int = 120
     float_lift_m: float = 0.02
     float_gap_m: float = 0.03
+    split_gap_m: float = 0.02
     seed: int = 0
 
     def validate(self) -> "SegmentConfig":
         for k in ("plane_inlier_m", "min_height_m", "voxel_m", "max_height_m", "float_lift_m"):
             if not getattr(self, k) > 0:
                 raise ValueError(f"SegmentConfig.{k} must be > 0, got {getattr(self, k)}")
+        if not 0 <= self.split_gap_m < 0.5:
+            raise ValueError(f"SegmentConfig.split_gap_m must be in [0, 0.5) m, got {self.split_gap_m}")
         if not 0 <= self.float_gap_m < 0.5:
             raise ValueError(f"SegmentConfig.float_gap_m must be in [0, 0.5) m, got {self.float_gap_m}")
         if not 0 <= self.colour_height_m <= self.min_height_m:
@@ -257,6 +262,31 @@ def merge_floating_fragments(clusters: list[Cluster], plane: np.ndarray, lift_m:
         parts = [c] + [clusters[k] for k in into.get(j, [])]
         out.append(c if len(parts) == 1 else _join(parts))
     return sorted(out, key=lambda c: -len(c.pixels))
+
+
+def near_fragments(clusters: list[Cluster], target: int, gap_m: float, eligible) -> list[int]:
+    """Indices of the clusters smaller than ``clusters[target]`` that come within ``gap_m`` of
+    it (nearest points, 3D) and pass ``eligible(k)``. Lost depth pixels along a thin link (a
+    pan's handle where it meets the rim, seen edge-on) cut an object in two resting pieces
+    12-18 mm apart on development scenes; other objects stand 40 mm or more off (the scenes keep
+    footprints apart)."""
+    from scipy.spatial import cKDTree
+    if gap_m <= 0 or not 0 <= target < len(clusters):
+        return []
+    tree = cKDTree(clusters[target].points)
+    n = len(clusters[target].points)
+    out = []
+    for k, c in enumerate(clusters):
+        if k == target or len(c.points) >= n or not eligible(k):
+            continue
+        if float(tree.query(c.points, distance_upper_bound=gap_m)[0].min()) <= gap_m:
+            out.append(k)
+    return out
+
+
+def join_clusters(clusters: list[Cluster], target: int, others: list[int]) -> Cluster:
+    """``clusters[target]`` with ``others`` joined to it (their points, pixels and colours)."""
+    return _join([clusters[target]] + [clusters[k] for k in others])
 
 
 def segment_frame(depth: np.ndarray, color: np.ndarray, camera: CameraConfig,

@@ -105,30 +105,65 @@ def test_resting_clusters_and_gap_zero_are_left_alone():
         SegmentConfig(float_gap_m=-0.01).validate()
 
 
-def test_kettle_handle_seen_over_its_body_joins_the_kettle(grounder):
-    # development scene 101 of the kettle task (not a benchmark scene): the body hides where the
-    # loop joins it, and the loop is a cluster of its own 19 mm from the body's. The grounder
-    # joins it when the kettle's cluster has no handle; segmentation alone leaves it apart
+def _joined_on_a_development_scene(grounder, cat: str, index: int, kind: str, **off):
+    """Development scene ``index`` of the ``cat`` task (not a benchmark scene) through the
+    grounder: its handle region comes from the fallback ``kind`` and lies on the handle, the
+    object mask on the target; with the fallback off (``off``: SegmentConfig changes) NO_PART.
+    Returns the frame, the scene and the target's pixels."""
     from dataclasses import replace as dc_replace
 
     from grasp_nodes.bench.tasks import paper_scene, scene_seed
-    sc = paper_scene("kettle", 101, CELL)
-    f = render_frame(sc, CELL.camera, rng=np.random.default_rng(scene_seed("kettle", 101)))
+    sc = paper_scene(cat, index, CELL)
+    f = render_frame(sc, CELL.camera, rng=np.random.default_rng(scene_seed(cat, index)))
     handle = np.flatnonzero(((f.instance == 1) & (f.part == sc.objects[0].part_label("handle"))).ravel())
-    kettle = np.flatnonzero(f.instance.ravel() == 1)
+    target = np.flatnonzero(f.instance.ravel() == 1)
+    res = grounder.ground(f.color, f.depth, CELL.camera, f.T_base_camera, cat, regions=[RegionRequest("handle")])
+    assert res.ok, res.message
+    assert f"{kind} joined" in res.message
+    assert np.isin(np.flatnonzero(res.region_masks[0].ravel()), handle).mean() > 0.8
+    assert np.isin(handle, np.flatnonzero(res.region_masks[0].ravel())).mean() > 0.5
+    assert np.isin(np.flatnonzero(res.object_mask.ravel()), target).mean() > 0.99
+    without = Grounder(predictor=grounder.predictor, matcher=grounder.matcher,
+                       seg_cfg=dc_replace(grounder.seg_cfg, **off), table_height_hint=CELL.table.height_m)
+    r = without.ground(f.color, f.depth, CELL.camera, f.T_base_camera, cat, regions=[RegionRequest("handle")])
+    assert r.status == Status.NO_PART
+    return f, sc, target, handle
+
+
+def test_kettle_handle_seen_over_its_body_joins_the_kettle(grounder):
+    # kettle scene 101: the body hides where the loop joins it, and the loop is a cluster of its
+    # own 19 mm from the body's. The grounder joins it when the kettle's cluster has no handle;
+    # segmentation alone leaves it apart
+    f, sc, kettle, handle = _joined_on_a_development_scene(grounder, "kettle", 101, "fragments resting on nothing",
+                                                           float_gap_m=0.0, split_gap_m=0.0)
     seg = segment_frame(f.depth, f.color, CELL.camera, f.T_base_camera)
     best = max(seg.clusters, key=lambda c: len(np.intersect1d(c.pixels, kettle)))
     assert np.isin(handle, best.pixels).mean() < 0.2
-    res = grounder.ground(f.color, f.depth, CELL.camera, f.T_base_camera, "kettle", regions=[RegionRequest("handle")])
-    assert res.ok, res.message
-    assert "resting on nothing joined" in res.message
-    assert np.isin(np.flatnonzero(res.region_masks[0].ravel()), handle).mean() > 0.8
-    assert np.isin(handle, np.flatnonzero(res.region_masks[0].ravel())).mean() > 0.5
-    assert np.isin(np.flatnonzero(res.object_mask.ravel()), kettle).mean() > 0.99
-    off = Grounder(predictor=grounder.predictor, matcher=grounder.matcher,
-                   seg_cfg=dc_replace(grounder.seg_cfg, float_gap_m=0.0), table_height_hint=CELL.table.height_m)
-    r = off.ground(f.color, f.depth, CELL.camera, f.T_base_camera, "kettle", regions=[RegionRequest("handle")])
-    assert r.status == Status.NO_PART
+
+
+def test_near_fragments_are_smaller_resting_clusters_close_beside_the_target():
+    from grasp_nodes.grounding.segment import join_clusters, near_fragments
+    body = _blob([0, 0, 0], [0.15, 0.15, 0.05], 4000, 1)
+    piece = _blob([0.165, 0.05, 0.0], [0.25, 0.07, 0.03], 600, 2)      # 15 mm off, on the table
+    other = _blob([0.0, 0.195, 0.0], [0.1, 0.3, 0.05], 800, 3)         # 45 mm off: another object
+    big = _blob([-0.3, 0.0, 0.0], [-0.165, 0.15, 0.05], 5000, 4)       # 15 mm off but larger
+    cl = [big, body, piece, other]
+    assert near_fragments(cl, 1, 0.02, lambda k: True) == [2]
+    assert near_fragments(cl, 1, 0.05, lambda k: True) == [2, 3]
+    assert near_fragments(cl, 1, 0.02, lambda k: k != 2) == []
+    assert near_fragments(cl, 1, 0.0, lambda k: True) == []
+    whole = join_clusters(cl, 1, [2])
+    assert len(whole.points) == 4600 and set(piece.pixels) <= set(whole.pixels)
+    with pytest.raises(ValueError):
+        SegmentConfig(split_gap_m=-0.01).validate()
+
+
+def test_pan_cut_in_two_at_its_handle_joins_the_pan(grounder):
+    # pan scene 127: the pixels along the handle's join to the rim are lost, and the handle with a
+    # piece of the rim is a resting cluster of its own 15 mm from the body's (the network: pan
+    # 0.22). The grounder joins it when the pan's cluster has no handle; the laptop beside it
+    # (99 mm off) stays apart
+    _joined_on_a_development_scene(grounder, "pan", 127, "pieces cut off beside it", split_gap_m=0.0)
 
 
 def test_voxel_components_separates_blobs():
