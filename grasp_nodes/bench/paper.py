@@ -21,7 +21,10 @@ Parse and grounding run once per trial and every method gets the same scene, par
   off: no revolved-body completion, ``grasping.completion``);
 * ``ours_roll`` (single): the candidates and their roll variants about the bar they hold
   (``roll_variants`` on, ``grasping.refine``), so the weight order can pick the closing direction;
-* ``ours_session13`` (single): session 13's planner, without the slid copies of candidates off the
+* ``ours_session14``: session 14's pipeline, the shipped planner on a grounding without the
+  second fallback (a requested part missing from the target's cluster looked for on resting
+  pieces cut off beside it: ``SegmentConfig.split_gap_m`` 0, ``grounding.segment.near_fragments``);
+* ``ours_session13`` (single, ablation): session 13's planner, without the slid copies of candidates off the
   part (``slide_off_part`` off); ``ours_face`` (ablation): with the preference for pinches square
   to a flat bar's seen face (``face_align_cos`` 0.9; off in the shipped planner);
 * ``ours_norollgate`` (single): without the roll gate (``roll_gate_ratio`` 0: no roll variants
@@ -79,13 +82,13 @@ import numpy as np
 
 from .tasks import DUAL, SEED_BASE, SINGLE, paper_scene, scene_seed
 
-SINGLE_METHODS = ("ours", "ours_session13", "ours_nosink", "ours_gt", "unconstrained", "antipodal")
-DUAL_METHODS = ("ours", "ours_centredualall", "ours_nocentredual", "ours_gt", "fps_knn")
+SINGLE_METHODS = ("ours", "ours_session14", "ours_nosink", "ours_gt", "unconstrained", "antipodal")
+DUAL_METHODS = ("ours", "ours_session14", "ours_centredualall", "ours_nocentredual", "ours_gt", "fps_knn")
 #: The earlier levers' ablations (sessions 4-7), run by `grasp-nodes bench ablations` on the
 #: same scenes and trial code (docs/paper_benchmark.md keeps their last `bench paper` figures).
 SINGLE_ABLATIONS = ("ours_noscreen", "ours_noweight", "ours_lpweight", "ours_footcom", "ours_fcfirst",
                     "ours_tight", "ours_noreach", "ours_nocentre", "ours_nocomplete", "ours_roll",
-                    "ours_norollgate", "ours_face")
+                    "ours_norollgate", "ours_face", "ours_session13")
 DUAL_ABLATIONS = ("ours_noweight", "ours_tight", "ours_noreach", "ours_nopairretry", "ours_nocomplete")
 #: External baselines (grasp_nodes.baselines), run where `make baselines` installed them.
 BASELINES = ("cgn", "gpg")
@@ -249,6 +252,16 @@ def _fps_knn_ground(seed):
     return fps_knn
 
 
+def _no_cut_ground(parsed, regions, base):
+    """The shipped grounding without the pieces cut off beside the target (``ours_session14``)."""
+    import copy
+    from dataclasses import replace
+    st = copy.copy(_CTX["stages"])
+    st.grounder = copy.copy(st.grounder)
+    st.grounder.seg_cfg = replace(st.grounder.seg_cfg, split_gap_m=0.0)
+    return st.ground(parsed, regions, None)
+
+
 def _simple_select(left, right):
     """FPS+KNN's simple selection: each arm's best (reachable-first) candidate, no pair filter."""
     from ..planning.pipeline import PairChoice
@@ -390,6 +403,7 @@ STAGE_KW = {
     "unconstrained": lambda scene, frame, seed: dict(mode="unconstrained"),
     "antipodal": lambda scene, frame, seed: dict(generate=_antipodal_generator(scene.table_height)),
     "fps_knn": lambda scene, frame, seed: dict(ground=_fps_knn_ground(seed), select=_simple_select),
+    "ours_session14": lambda scene, frame, seed: dict(ground=_no_cut_ground),
 }
 STAGE_METHODS = tuple(STAGE_KW)
 
