@@ -17,7 +17,7 @@ from .segment import SegmentConfig, join_clusters, merge_floating_fragments, nea
 from .select import Instance, ObjectMatcher, select_target
 
 
-OTHER_OBJECT_PROB = 0.9   # a cluster the network gives another category this confidently is another object
+OTHER_OBJECT_PROB = 0.9   # a cluster the network classifies this confidently is an object of its own
 MAX_REGIONS = 8   # regions per request: two arms need at most two; more is a malformed request
 
 
@@ -140,7 +140,7 @@ class Grounder:
                 raise
             parts = None
             for kind, whole in (("fragments resting on nothing", self._with_floating_fragments(seg, c)),
-                                ("pieces cut off beside it", self._with_near_fragments(seg, k, probs, label_cat))):
+                                ("pieces cut off beside it", self._with_near_fragments(seg, k, probs))):
                 if whole is None:
                     continue
                 try:
@@ -218,18 +218,14 @@ class Grounder:
         whole = next((m for m in merged if first in m.pixels), None)
         return whole if whole is not None and len(whole.pixels) > len(c.pixels) else None
 
-    def _with_near_fragments(self, seg, k: int, probs, label_cat: str):
+    def _with_near_fragments(self, seg, k: int, probs):
         """Cluster ``k`` with the smaller clusters beside it joined
         (:func:`grasp_nodes.grounding.segment.near_fragments`, within ``split_gap_m``), leaving
-        out those the network takes confidently for another category (top probability at least
-        :data:`OTHER_OBJECT_PROB`); None when there is none."""
-        names = list(self.vocab.category_names)
-        mine = names.index(label_cat)
-
-        def eligible(j):
-            top = int(np.argmax(probs[j]))
-            return top == mine or float(probs[j][top]) < OTHER_OBJECT_PROB
-        near = near_fragments(seg.clusters, k, self.seg_cfg.split_gap_m, eligible)
+        out those the network recognises as an object of their own (top probability at least
+        :data:`OTHER_OBJECT_PROB`, whatever the category: a confident second pan is another
+        pan); None when there is none."""
+        near = near_fragments(seg.clusters, k, self.seg_cfg.split_gap_m,
+                              lambda j: float(np.max(probs[j])) < OTHER_OBJECT_PROB)
         return join_clusters(seg.clusters, k, near) if near else None
 
     def _inliers(self, points, obj_mask, max_points: int = 20000):
