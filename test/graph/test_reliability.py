@@ -53,10 +53,12 @@ def test_killed_generators_then_restarted(domain_id, tmp_path):
         dt = time.monotonic() - t_kill
         assert res.status == Status.UNAVAILABLE and "generate" in res.message, res.message
         assert dt < LEASE_S + GONE_S + 2.0, (res.message, dt)
-        # the next one: the peer is known gone, UNAVAILABLE within a second
+        # the next one: the peer is known gone, its stage answers UNAVAILABLE within a second (the
+        # parse and grounding before it take their usual time: seconds on a loaded 2-core machine)
         res, dt = timed_plan(s, 20.0)
         assert res.status == Status.UNAVAILABLE and "generate" in res.message, res.message
-        assert dt < 1.0, (res.message, dt)
+        gen = [t.duration_s for t in res.timings if t.stage.startswith("generate")]
+        assert gen and max(gen) < 1.0, (res.message, gen, dt)
         # restart them: the planner plans again
         for ns in ("left_arm", "right_arm"):
             s.graph.start("grasp_generator", ns)
