@@ -139,8 +139,9 @@ class Grounder:
             if e.status != Status.NO_PART:
                 raise
             parts = None
-            for kind, whole in (("fragments resting on nothing", self._with_floating_fragments(seg, c)),
-                                ("pieces cut off beside it", self._with_near_fragments(seg, k, probs))):
+            for kind, join in (("fragments resting on nothing", lambda: self._with_floating_fragments(seg, c)),
+                               ("pieces cut off beside it", lambda: self._with_near_fragments(seg, k, probs))):
+                whole = join()            # the second fallback only where the first did not serve
                 if whole is None:
                     continue
                 try:
