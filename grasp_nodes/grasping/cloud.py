@@ -27,12 +27,13 @@ import numpy as np
 from scipy.spatial import cKDTree
 
 from ..gripper import GripperModel
-from .quality import contact_wrenches, epsilon_quality
+from .quality import contact_wrenches, epsilon_quality, force_closure
 
 __all__ = ["CloudError", "EmptyCloudError", "NonFiniteCloudError", "PartNotOnObjectError",
            "MIN_POINTS", "MIN_PART_POINTS", "MAX_POINTS", "PAD_INSET", "prepare_cloud",
            "part_on_object", "median_spacing", "grasp_widths", "part_contact_mask",
-           "CloudContacts", "cloud_contacts", "wrench_frame", "cloud_epsilon",
+           "CloudContacts", "cloud_contacts", "wrench_frame", "cloud_epsilon", "cloud_wrenches",
+           "cloud_force_closure",
            "flat_neighbours", "gripper_box_layout", "gripper_boxes_free", "cloud_collision_free"]
 
 
@@ -445,14 +446,24 @@ def estimate_com(cloud: np.ndarray) -> np.ndarray:
     return np.array([*c[:, :2].mean(0), 0.5 * (z.min() + z.max())])
 
 
-def cloud_epsilon(points, normals, frame: tuple[np.ndarray, float], friction: float) -> float:
-    """Ferrari-Canny epsilon of finger contacts on an observed cloud: wrenches about the
-    cloud's centroid, torques scaled by its radius (``frame`` from :func:`wrench_frame`),
-    friction cones (8-sided) plus the torsional friction of a ~4 mm pad patch."""
+def cloud_wrenches(points, normals, frame: tuple[np.ndarray, float], friction: float) -> np.ndarray:
+    """The wrench generators of finger contacts on an observed cloud: about the cloud's centroid,
+    torques scaled by its radius (``frame`` from :func:`wrench_frame`), friction cones (8-sided)
+    plus the torsional friction of a ~4 mm pad patch. Contact by contact: the generators of two
+    grippers' contacts are each one's stacked."""
     center, L = frame
-    gamma = PAD_TORSION * friction
-    return epsilon_quality(contact_wrenches(points, normals, friction, center, L, 8,
-                                            np.full(len(points), gamma)))
+    return contact_wrenches(points, normals, friction, center, L, 8, np.full(len(points), PAD_TORSION * friction))
+
+
+def cloud_epsilon(points, normals, frame: tuple[np.ndarray, float], friction: float) -> float:
+    """Ferrari-Canny epsilon of finger contacts on an observed cloud (:func:`cloud_wrenches`)."""
+    return epsilon_quality(cloud_wrenches(points, normals, frame, friction))
+
+
+def cloud_force_closure(points, normals, frame: tuple[np.ndarray, float], friction: float) -> bool:
+    """``cloud_epsilon(...) > FC_EPS``, decided by certificates where it can be
+    (:func:`grasp_nodes.grasping.quality.force_closure`)."""
+    return force_closure(cloud_wrenches(points, normals, frame, friction))
 
 
 def flat_neighbours(lists, owners):

@@ -5,7 +5,10 @@
 2. prune the Cartesian product by inter-gripper collision (FCL boxes of the real gripper
    geometry, with a safety margin);
 3. keep pairs whose four finger contacts (closing each gripper on the cloud, normals from local
-   PCA) are force-closed with friction cones (Ferrari-Canny epsilon > 0);
+   PCA) are force-closed with friction cones (Ferrari-Canny epsilon > 0), and, given the
+   object's mass, that carry 1.5 times its weight at the estimated COM (a load program);
+   both decided by certificates where they are certain (least-distance certificates for the
+   wrench hull, an earlier pair's load dual), the hull and the program otherwise;
 4. choose the pair with the largest distance between the two gripper centres projected onto
    the object surface (nearest cloud point).
 
@@ -19,14 +22,17 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..grasping.cloud import (PAD_TORSION, cloud_collision_free, cloud_index, cloud_contacts, cloud_epsilon, estimate_com,
-                              pad_patches, wrench_frame)
+from ..grasping.cloud import (PAD_TORSION, cloud_collision_free, cloud_index, cloud_contacts, cloud_wrenches,
+                              estimate_com, pad_patches, wrench_frame)
 from ..grasping.collision import gripper_gripper_collision
-from ..grasping.quality import FC_EPS, load_factor
+from ..grasping.quality import (FC_EPS, epsilon_quality, force_closure, generators_load_factor, load_generators,
+                                load_upper_bound)
 
-GRAVITY = 9.81
 from ..gripper import GripperModel
 from ..status import GraspNodesError, Status
+
+GRAVITY = 9.81
+MAX_CERTIFICATES = 32    # the most recent load duals kept to reject later pairs without a program
 
 
 @dataclass(frozen=True)
@@ -56,6 +62,9 @@ class PairConfig:
     object_mass_kg: float = 0.0    # > 0: the pair must carry this weight at the estimated COM
     min_load_factor: float = 1.5   # ... this many times over (the lift and shake add ~0.5 g: docs/judge.md)
     max_results: int = 1           # valid pairs to find (best first): the planner tries them in order
+    certificates: bool = True      # decide force closure and the weight by certificates where they are
+                                   # certain (the same answers; False: the 6-D hull and a load program
+                                   # for every pair, the reference `bench select` times against)
 
     def validate(self) -> "PairConfig":
         if not self.collision_margin_m >= 0 or not self.friction > 0 or self.max_pairs < 1:
@@ -83,6 +92,18 @@ class PairResult:
     ranked: tuple = ()                    # (left, right) of every valid pair found, best first (up to max_results)
 
 
+def grasp_load_generators(cloud, gripper: GripperModel, T, width: float, com, friction: float = 0.8,
+                          tree=None) -> tuple[np.ndarray, np.ndarray]:
+    """``(G, pad)``: the load generators (:func:`grasp_nodes.grasping.quality.load_generators`
+    about ``com``) of one grasp's two pad patches on the cloud
+    (:func:`grasp_nodes.grasping.cloud.pad_patches`, torsion of a pad patch) and the pad (0, 1)
+    each generator's force presses with."""
+    pp = pad_patches(cloud, gripper, T, float(width), tree=tree)
+    G, contact = load_generators(pp.points, pp.normals, friction, com, 8,
+                                 np.full(len(pp.points), PAD_TORSION * friction))
+    return G, pp.pad[contact]
+
+
 def pair_load_factor(cloud, gripper: GripperModel, *grasps, com=None, mass_kg: float = 1.0, friction: float = 0.8,
                      tree=None) -> float:
     """:func:`grasp_nodes.grasping.quality.load_factor` of grasps ``(T, width), ...`` closing on
@@ -91,17 +112,10 @@ def pair_load_factor(cloud, gripper: GripperModel, *grasps, com=None, mass_kg: f
     the cloud)."""
     com = estimate_com(cloud) if com is None else com
     tree = cloud_index(cloud)[0] if tree is None else tree
-    pts, nrm, grp = [], [], []
-    for k, (T, w) in enumerate(grasps):
-        pp = pad_patches(cloud, gripper, T, float(w), tree=tree)
-        pts.append(pp.points)
-        nrm.append(pp.normals)
-        grp.append(2 * k + pp.pad)
-    P = np.vstack(pts)
-    if len(P) == 0:
-        return 0.0
-    return load_factor(P, np.vstack(nrm), friction, com, mass_kg * GRAVITY, gripper.grip_force,
-                       torsion=np.full(len(P), PAD_TORSION * friction), groups=np.concatenate(grp))
+    gens = [grasp_load_generators(cloud, gripper, T, w, com, friction, tree) for T, w in grasps]
+    G = np.vstack([g for g, _ in gens])
+    return generators_load_factor(G, np.concatenate([2 * k + p for k, (_, p) in enumerate(gens)]),
+                                  mass_kg * GRAVITY, gripper.grip_force)[0]
 
 
 def reachable_order(poses: np.ndarray, tiers=None) -> np.ndarray:
@@ -146,8 +160,20 @@ def select_pair(left: Candidates, right: Candidates, cloud: np.ndarray, gripper:
         li, ri = li[fl], ri[fr]
     tree = cloud_index(cloud)[0]
     frame = wrench_frame(cloud)
+    com = estimate_com(cloud)
+    weight = cfg.object_mass_kg * GRAVITY
     con_l = {i: cloud_contacts(cloud, tree, gripper, left.poses[i], left.widths[i]) for i in li}
     con_r = {j: cloud_contacts(cloud, tree, gripper, right.poses[j], right.widths[j]) for j in ri}
+    # each grasp's finger-contact wrenches and pad-patch load generators, once: a pair's are the two stacked
+    fc_l = {i: cloud_wrenches(c.points, c.normals, frame, cfg.friction) for i, c in con_l.items()}
+    fc_r = {j: cloud_wrenches(c.points, c.normals, frame, cfg.friction) for j, c in con_r.items()}
+    load_l, load_r = {}, {}
+
+    def load_gens(cache, c: Candidates, k):
+        if k not in cache:
+            cache[k] = grasp_load_generators(cloud, gripper, c.poses[k], c.widths[k], com, cfg.friction, tree)
+        return cache[k]
+
     surf_l = {i: cloud[tree.query(left.poses[i][:3, 3])[1]] for i in li}
     surf_r = {j: cloud[tree.query(right.poses[j][:3, 3])[1]] for j in ri}
     # Examine pairs by decreasing spacing: the first that passes both tests is the answer, and
@@ -156,7 +182,8 @@ def select_pair(left: Candidates, right: Candidates, cloud: np.ndarray, gripper:
     pairs = [p for p in pairs if p[0] >= cfg.min_spacing_m]
     pairs.sort(key=lambda p: -p[0])
     considered = rej_col = rej_fc = rej_load = 0
-    com = estimate_com(cloud)
+    certificates = []      # the load programs' duals of pairs that could not carry the weight
+    closed = force_closure if cfg.certificates else (lambda W: epsilon_quality(W) > FC_EPS)
     found = []
     for spacing, i, j in pairs:
         if len(found) >= cfg.max_results:
@@ -167,27 +194,32 @@ def select_pair(left: Candidates, right: Candidates, cloud: np.ndarray, gripper:
         if col:
             rej_col += 1
             continue
-        P = np.vstack([con_l[i].points, con_r[j].points])
-        N = np.vstack([con_l[i].normals, con_r[j].normals])
-        eps = 0.0
-        if len(P) == 4:
-            eps = cloud_epsilon(P, N, frame, cfg.friction)
-        if eps <= FC_EPS:
+        if len(con_l[i].points) + len(con_r[j].points) != 4 or not closed(np.vstack([fc_l[i], fc_r[j]])):
             rej_fc += 1
             continue
         load = float("nan")
         if cfg.object_mass_kg > 0:
-            load = pair_load_factor(cloud, gripper, (left.poses[i], left.widths[i]), (right.poses[j], right.widths[j]),
-                                    com=com, mass_kg=cfg.object_mass_kg, friction=cfg.friction, tree=tree)
-            if load < cfg.min_load_factor:
+            (Gl, pl), (Gr, pr) = load_gens(load_l, left, i), load_gens(load_r, right, j)
+            G, groups = np.vstack([Gl, Gr]), np.concatenate([pl, 2 + pr])
+            # a dual of an earlier pair's program that bounds this pair's load below the
+            # requirement rejects it without a program of its own (weak duality: exact)
+            if cfg.certificates and certificates and load_upper_bound(G, groups, weight, gripper.grip_force,
+                                                 np.array(certificates)) < cfg.min_load_factor - 1e-9:
                 rej_load += 1
                 continue
-        found.append((i, j, spacing, eps, load))
+            load, y = generators_load_factor(G, groups, weight, gripper.grip_force)
+            if load < cfg.min_load_factor:
+                if y is not None and MAX_CERTIFICATES > 0:
+                    certificates = (certificates + [y])[-MAX_CERTIFICATES:]
+                rej_load += 1
+                continue
+        found.append((i, j, spacing, load))
     if not found:
         raise GraspNodesError(Status.NO_GRASP,
                               f"no cooperative pair: {n_all} pairs, energy rejected {rejected_energy}, "
                               f"gripper-object collision {rej_obj} candidates, gripper-gripper collision "
                               f"{rej_col}, force closure {rej_fc}, weight {rej_load}")
-    best = found[0]
-    return PairResult(best[0], best[1], best[2], best[3], considered, rejected_energy, rej_col, rej_fc, rej_obj,
-                      rej_load, best[4], tuple((a, b) for a, b, *_ in found))
+    i, j, spacing, load = found[0]
+    eps = epsilon_quality(np.vstack([fc_l[i], fc_r[j]]))
+    return PairResult(i, j, spacing, eps, considered, rejected_energy, rej_col, rej_fc, rej_obj,
+                      rej_load, load, tuple((a, b) for a, b, *_ in found))

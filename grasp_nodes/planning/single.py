@@ -20,9 +20,9 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..grasping.cloud import (cloud_collision_free, cloud_contacts, cloud_epsilon, cloud_index, estimate_com,
+from ..grasping.cloud import (cloud_collision_free, cloud_contacts, cloud_force_closure, cloud_index, estimate_com,
                              part_contact_mask, wrench_frame)
-from ..grasping.quality import FC_EPS, pinch_load_ratio
+from ..grasping.quality import pinch_load_ratio
 from ..grasping.refine import bar_face_alignment
 from ..gripper import GripperModel
 from .pairs import GRAVITY, pair_load_factor, reachable_order
@@ -45,7 +45,7 @@ def screen_tiers(poses, widths, cloud, gripper: GripperModel, table_z: float | N
     frame = wrench_frame(cloud)
     for i in np.flatnonzero(free):
         c = cloud_contacts(cloud, tree, gripper, P[i], float(w[i]))
-        if len(c.points) == 2 and cloud_epsilon(c.points, c.normals, frame, friction) > FC_EPS:
+        if len(c.points) == 2 and cloud_force_closure(c.points, c.normals, frame, friction):
             tiers[i] = 0
     return tiers
 

@@ -144,3 +144,34 @@ def test_cloud_index_is_memoised_by_content_and_crops_the_pad_slab_exactly(gripp
         assert np.array_equal(ia, ib) and np.allclose(Sa, Sb)
         hits += len(ia) > 0
     assert hits >= 10                                                # the slabs held points
+
+
+def test_certificates_decide_exactly_what_the_hull_and_the_programs_would(gripper, monkeypatch):
+    """A pair rejected on an earlier pair's load dual (no program of its own), or decided force-
+    closed or not by least-distance certificates (no hull), is decided as the hull and its own
+    program decide it: with and without the certificates, the same choice, the same counts."""
+    from grasp_nodes.planning import pairs
+    cloud = box_cloud()
+    ys = np.linspace(0.14, -0.14, 8)
+    left, right = cands(ys[:4]), cands(ys[4:][::-1])
+    programs = []
+    real = pairs.generators_load_factor
+    monkeypatch.setattr(pairs, "generators_load_factor", lambda *a: programs.append(1) or real(*a))
+
+    def select(mass, certificates):
+        try:
+            r = select_pair(left, right, cloud, gripper, PairConfig(object_mass_kg=mass, max_results=3,
+                                                                    certificates=certificates))
+            return (r.ranked, r.rejected_load, r.rejected_force_closure, r.rejected_collision,
+                    r.pairs_considered, repr(r.load_factor), r.epsilon)
+        except GraspNodesError as e:
+            return e.message
+    fast = [select(m, True) for m in (0.0, 4.0, 6.0)]   # 4 kg: the widest pairs carry it; 6 kg: none does
+    with_duals = len(programs)
+    assert [select(m, False) for m in (0.0, 4.0, 6.0)] == fast
+    assert "weight 15" in fast[2] and fast[1][1] == 0
+    assert len(programs) - with_duals >= 2 * with_duals    # the duals spared most programs
+    wide = select_pair(cands([0.13, 0.05, 0.0]), cands([-0.13, -0.05, 0.02]), cloud, gripper,
+                       PairConfig(max_results=9))
+    assert wide.ranked == select_pair(cands([0.13, 0.05, 0.0]), cands([-0.13, -0.05, 0.02]), cloud, gripper,
+                                      PairConfig(max_results=9, certificates=False)).ranked

@@ -222,3 +222,62 @@ def test_load_factor_matches_the_friction_bounds():
     assert 0 < load_factor(P4, N4, 1.0, [0, 0.3, 0], 9.81, 20.0) < load_factor(P4, N4, 1.0, [0, 0, 0], 9.81, 20.0)
     # contacts that cannot push up at all (frictionless, horizontal normals) hold nothing
     assert load_factor(P, N, 0.0, [0, 0, 0], 9.81, 20.0) == 0.0
+
+
+def _random_contact_sets(n, seed=0):
+    """Wrench generators of 2-4 soft contacts on random points of a ~5 cm object: about half
+    force-closed (antipodal-ish pairs), half not."""
+    rng = np.random.default_rng(seed)
+    for _ in range(n):
+        k = int(rng.integers(2, 5))
+        P = rng.normal(size=(k, 3)) * 0.03
+        N = -P + rng.normal(size=(k, 3)) * 0.02 * rng.choice([0.5, 3.0])     # roughly inward
+        yield contact_wrenches(P, N, rng.choice([0.5, 0.8, 1.2]), np.zeros(3), 0.05, torsion=np.full(k, 2e-3))
+
+
+def test_force_closure_certificates_agree_with_the_hull():
+    """force_closure decides by least-distance certificates (origin outside, or a small simplex
+    about it inside) and builds the 6-D hull only when neither is certain: the same answer as
+    the Ferrari-Canny epsilon on every set, both answers occurring."""
+    from grasp_nodes.grasping.quality import FC_EPS
+    answers = [(force_closure(W), epsilon_quality(W) > FC_EPS) for W in _random_contact_sets(400)]
+    assert all(a == b for a, b in answers)
+    closed = sum(b for _, b in answers)
+    assert 80 < closed < 320
+    assert not force_closure(np.eye(6)) and not force_closure(np.zeros((0, 6)))       # too few generators
+
+
+def test_hull_membership_certificates():
+    from grasp_nodes.grasping.quality import _hull_membership
+    rng = np.random.default_rng(3)
+    W = rng.normal(size=(30, 6))
+    assert _hull_membership(W, W[:5].mean(0)) is True                  # a convex combination
+    d = rng.normal(size=6)
+    d /= np.linalg.norm(d)
+    beyond = (W @ d).max() + 0.1
+    assert _hull_membership(W, beyond * d) is False                     # past every row along d
+    assert _hull_membership(W, W[0] + 1e-3 * (W[0] - W.mean(0))) is False   # just outside a vertex
+
+
+def test_load_upper_bound_is_tight_at_its_own_program_and_bounds_every_other():
+    """The load program's dual certifies its own load factor exactly (strong duality) and bounds
+    the load factor of any other contacts from above (weak duality): the selection rejects a
+    pair on an earlier pair's dual without a program of its own only when the program would."""
+    from grasp_nodes.grasping.quality import generators_load_factor, load_factor, load_generators, load_upper_bound
+    rng = np.random.default_rng(1)
+    duals = []
+    for _ in range(60):
+        k = int(rng.integers(2, 9))
+        P, N = rng.normal(size=(k, 3)) * 0.05, rng.normal(size=(k, 3))
+        grp, com, tors = rng.integers(0, 3, size=k), rng.normal(size=3) * 0.02, np.full(k, 2e-3)
+        G, contact = load_generators(P, N, 0.8, com, 8, tors)
+        s, y = generators_load_factor(G, grp[contact], 9.81, 20.0)
+        assert s == load_factor(P, N, 0.8, com, 9.81, 20.0, torsion=tors, groups=grp)
+        if y is None:
+            continue
+        assert load_upper_bound(G, grp[contact], 9.81, 20.0, y[None]) == pytest.approx(s, abs=1e-9)
+        for d in duals[-10:]:
+            assert load_upper_bound(G, grp[contact], 9.81, 20.0, d[None]) >= s - 1e-9
+        duals.append(y)
+    assert len(duals) > 40
+    assert load_upper_bound(G, grp[contact], 9.81, 20.0, np.zeros((0, 6))) == np.inf
