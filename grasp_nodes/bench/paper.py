@@ -484,7 +484,7 @@ def _oracle(scene, mode: str, category: str, text: str) -> dict:
     # the found grasp (pair) in the sensitivity table's worlds: a lower bound of the ceiling there
     worlds = {k: bool(r["success"]) and rerun_found(scene, mode, r, cfg) for k, cfg in world_variations().items()}
     return {"success": bool(r["success"]), "part": part, "reason": r["reason"], "wall_s": r["wall_s"],
-            "level": r["level"], "worlds": worlds}
+            "level": r["level"], "trials": int(r["trials"]), "worlds": worlds}
 
 
 # ------------------------------------------------------------------------- the run
@@ -559,6 +559,16 @@ def summarise(trials: list[dict], single_methods=None, dual_methods=None) -> dic
                 for m in methods:
                     per_obj[c][m]["ratio_to_oracle"] = round(per_obj[c][m]["gsr"] / v, 3) if v else None
             out[f"oracle_{mode}"] = round(float(np.mean([t["oracle"]["success"] for t in rows])), 3)
+            if all("trials" in t["oracle"] for t in rows):
+                # the oracle searches with the judge (up to 32-192 trials a scene): how often its
+                # first judged grasp (pair), the one its physics order puts first, holds
+                first = {c: float(np.mean([t["oracle"]["success"] and t["oracle"]["trials"] == 1
+                                           for t in rows if t["category"] == c])) for c in oracle}
+                for c, v in first.items():
+                    out[f"oracle_{mode}_first_trial_{c}"] = round(v, 3)
+                out[f"oracle_{mode}_first_trial"] = round(float(np.mean(
+                    [t["oracle"]["success"] and t["oracle"]["trials"] == 1 for t in rows])), 3)
+                out[f"oracle_{mode}_trials_median"] = float(np.median([t["oracle"]["trials"] for t in rows]))
             for m in methods:
                 o = out[f"oracle_{mode}"]
                 out[f"{mode}_gsr_ratio_to_oracle_{m}"] = round(out[f"{mode}_gsr_{m}"] / o, 3) if o else None

@@ -80,6 +80,12 @@ def test_summary_reports_the_oracle_ceiling_and_each_methods_ratio_to_it():
     assert s["single_gsr_ratio_to_oracle_ours"] == round(s["single_gsr_ours"] / s["oracle_single"], 3)
     assert s["single_per_object"]["mug"]["ours"]["ratio_to_oracle"] == 1.0
     assert "oracle_dual" not in s
+    assert "oracle_single_first_trial" not in s                 # rows without the oracle's trial count
+    for r, n in zip(rows, (1, 32, 5)):
+        r["oracle"]["trials"] = n
+    s = summarise(rows)
+    assert s["oracle_single_first_trial_mug"] == 0.5 and s["oracle_single_first_trial_knife"] == 0.0
+    assert s["oracle_single_first_trial"] == round(1 / 3, 3) and s["oracle_single_trials_median"] == 5.0
 
 
 def test_world_variations_leave_out_the_nominal_duplicates(monkeypatch):
