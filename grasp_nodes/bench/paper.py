@@ -562,12 +562,11 @@ def summarise(trials: list[dict], single_methods=None, dual_methods=None) -> dic
             if all("trials" in t["oracle"] for t in rows):
                 # the oracle searches with the judge (up to 32-192 trials a scene): how often its
                 # first judged grasp (pair), the one its physics order puts first, holds
-                first = {c: float(np.mean([t["oracle"]["success"] and t["oracle"]["trials"] == 1
-                                           for t in rows if t["category"] == c])) for c in oracle}
-                for c, v in first.items():
-                    out[f"oracle_{mode}_first_trial_{c}"] = round(v, 3)
-                out[f"oracle_{mode}_first_trial"] = round(float(np.mean(
-                    [t["oracle"]["success"] and t["oracle"]["trials"] == 1 for t in rows])), 3)
+                first = np.array([t["oracle"]["success"] and t["oracle"]["trials"] == 1 for t in rows])
+                cat = np.array([t["category"] for t in rows])
+                for c in oracle:
+                    out[f"oracle_{mode}_first_trial_{c}"] = round(float(first[cat == c].mean()), 3)
+                out[f"oracle_{mode}_first_trial"] = round(float(first.mean()), 3)
                 out[f"oracle_{mode}_trials_median"] = float(np.median([t["oracle"]["trials"] for t in rows]))
             for m in methods:
                 o = out[f"oracle_{mode}"]

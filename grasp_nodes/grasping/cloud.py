@@ -8,7 +8,8 @@
 - :func:`grasp_widths` is the opening that clears the points between the pads,
   :func:`part_contact_mask` whether both finger contacts lie on the part;
 - :func:`cloud_contacts` finds the two finger contacts (PCA normals) when closing, and
-  :func:`cloud_epsilon` grades them (Ferrari-Canny epsilon about the cloud's centroid);
+  :func:`cloud_force_closure` grades them (Ferrari-Canny epsilon about the cloud's centroid,
+  on :func:`cloud_wrenches`);
 - :func:`cloud_collision_free` tests the palm, finger and pad boxes against the cloud (and a
   table plane).
 
@@ -27,12 +28,12 @@ import numpy as np
 from scipy.spatial import cKDTree
 
 from ..gripper import GripperModel
-from .quality import contact_wrenches, epsilon_quality, force_closure
+from .quality import contact_wrenches, force_closure
 
 __all__ = ["CloudError", "EmptyCloudError", "NonFiniteCloudError", "PartNotOnObjectError",
            "MIN_POINTS", "MIN_PART_POINTS", "MAX_POINTS", "PAD_INSET", "prepare_cloud",
            "part_on_object", "median_spacing", "grasp_widths", "part_contact_mask",
-           "CloudContacts", "cloud_contacts", "wrench_frame", "cloud_epsilon", "cloud_wrenches",
+           "CloudContacts", "cloud_contacts", "wrench_frame", "cloud_wrenches",
            "cloud_force_closure",
            "flat_neighbours", "gripper_box_layout", "gripper_boxes_free", "cloud_collision_free"]
 
@@ -430,7 +431,7 @@ def pad_patches(cloud: np.ndarray, gripper: GripperModel, T: np.ndarray, width: 
 
 
 def wrench_frame(cloud: np.ndarray) -> tuple[np.ndarray, float]:
-    """(centroid, radius) of an observed cloud: the reference of :func:`cloud_epsilon`."""
+    """(centroid, radius) of an observed cloud: the reference of :func:`cloud_wrenches`."""
     center = cloud.mean(0)
     return center, float(np.linalg.norm(cloud - center, axis=1).max()) or 1e-3
 
@@ -455,13 +456,9 @@ def cloud_wrenches(points, normals, frame: tuple[np.ndarray, float], friction: f
     return contact_wrenches(points, normals, friction, center, L, 8, np.full(len(points), PAD_TORSION * friction))
 
 
-def cloud_epsilon(points, normals, frame: tuple[np.ndarray, float], friction: float) -> float:
-    """Ferrari-Canny epsilon of finger contacts on an observed cloud (:func:`cloud_wrenches`)."""
-    return epsilon_quality(cloud_wrenches(points, normals, frame, friction))
-
-
 def cloud_force_closure(points, normals, frame: tuple[np.ndarray, float], friction: float) -> bool:
-    """``cloud_epsilon(...) > FC_EPS``, decided by certificates where it can be
+    """Whether finger contacts on an observed cloud are force-closed: the Ferrari-Canny epsilon
+    of :func:`cloud_wrenches` above ``FC_EPS``, decided by certificates where it can be
     (:func:`grasp_nodes.grasping.quality.force_closure`)."""
     return force_closure(cloud_wrenches(points, normals, frame, friction))
 

@@ -41,9 +41,10 @@ def _cross(a, b):
 
 
 def _tangents(n: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    a = np.array([1.0, 0, 0]) if abs(n[0]) < 0.9 else np.array([0, 1.0, 0])
+    """Two unit tangents of unit normals ``n`` ((3,) or (K,3)), each orthogonal to the other."""
+    a = np.where((np.abs(n[..., :1]) < 0.9), np.array([1.0, 0, 0]), np.array([0, 1.0, 0]))
     t1 = _cross(n, a)
-    t1 = t1 / np.linalg.norm(t1)
+    t1 = t1 / np.linalg.norm(t1, axis=-1, keepdims=True)
     return t1, _cross(n, t1)
 
 
@@ -77,11 +78,7 @@ def contact_wrenches(points, normals, mu: float, center, char_length: float, m: 
         return np.zeros((0, 6))
     Nn = Nn / np.linalg.norm(Nn, axis=1, keepdims=True)
     r = P - np.asarray(center, float)
-    # each normal's tangents, as _tangents does one by one
-    a = np.where((np.abs(Nn[:, 0]) < 0.9)[:, None], np.array([1.0, 0, 0]), np.array([0, 1.0, 0]))
-    t1 = _cross(Nn, a)
-    t1 = t1 / np.linalg.norm(t1, axis=1, keepdims=True)
-    t2 = _cross(Nn, t1)
+    t1, t2 = _tangents(Nn)
     th = 2 * np.pi * np.arange(m) / m
     f = Nn[:, None, :] + mu * (np.cos(th)[None, :, None] * t1[:, None, :] + np.sin(th)[None, :, None] * t2[:, None, :])
     edges = np.concatenate([f, _cross(r[:, None, :], f) / char_length], axis=2)          # (K,m,6)
