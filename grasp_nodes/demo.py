@@ -36,6 +36,17 @@ class GraphSession:
         self.tf_static: list = []          # every /tf_static message received (graph and bag)
         self.allow_dead: set[str] = set()   # nodes a caller stops on purpose (fault tests)
 
+    def unclean_exits(self, tail_chars: int = 4000) -> dict:
+        """After the session: {process: (exit code, its log's tail)} for every process that did
+        not exit 0 (a node killed at teardown leaves every thread's stack at its log's end,
+        bringup's SIGUSR1 before the SIGKILL), so a failing check shows where it hung."""
+        out = {}
+        for k, c in getattr(self, "exit_codes", {}).items():
+            if c != 0:
+                log = self.log_dir / f"{k.replace('/', '_')}.log"
+                out[k] = (c, log.read_text(errors="replace")[-tail_chars:] if log.is_file() else "(no log)")
+        return out
+
     def _wait(self, pred, what, limit):
         deadline = time.monotonic() + limit
         while not pred():

@@ -227,18 +227,21 @@ def run(node_factory: Callable[[], Node], multithreaded: bool | int = False, aft
     rclpy.init(args=args)
     node = executor = None
     code = 0
+    exit_code = [0]           # what the teardown watchdog exits with: the node's final code
     try:
         try:
             node = node_factory()
         except ConfigError as e:
             rclpy.logging.get_logger("grasp_nodes").error(f"invalid configuration: {e}")
-            return 2
+            code = 2
+            return code
         except Exception:  # noqa: BLE001
             if rclpy.ok():
                 raise
             # SIGINT while the node was being built (its next create_* call raised on the shut-
             # down context): there is nothing to tear down; the shell's code for an interrupt
-            return 130
+            code = 130
+            return code
         # the node's own exit code from here on, even when the spin never starts: a SIGINT that
         # arrives while the executor is built shuts the context down and add_node raises (fresh-
         # clone CI, session 11: the teardown probe exited 0 instead of its code 3)
@@ -266,6 +269,13 @@ def run(node_factory: Callable[[], Node], multithreaded: bool | int = False, aft
         else:
             code = getattr(node, "exit_code", 0)
     finally:
+        # from here the node's work is over: the teardown (executor, node, context, and the
+        # interpreter's join of the executor's worker threads) gets TEARDOWN_TIMEOUT_S, then the
+        # process exits with the node's code, its stacks in its log. Fast DDS has hung in
+        # participant and publisher teardown (grasp_generator SIGKILLed by bringup after the
+        # overload test, fresh-clone CI, session 16; destroy_publisher, session 9)
+        exit_code[0] = code if sys.exc_info()[1] is None else 1
+        _exit_if_teardown_hangs(exit_code)
         # rclpy's signal thread triggers every executor's SIGINT guard condition; destroying one
         # while that thread still runs after the SIGINT segfaulted about 1 run in 60 (teardown
         # probe, faulthandler: rclpy signals.destroy <- executor.shutdown). Uninstalling the
@@ -295,6 +305,7 @@ def run(node_factory: Callable[[], Node], multithreaded: bool | int = False, aft
                 sys.stderr.flush()
                 os._exit(code)
         rclpy.try_shutdown()
+        exit_code[0] = code
     return code
 
 
@@ -305,6 +316,27 @@ def _sigint_shuts_down_only(signum, frame) -> None:
 
 #: How long a node's teardown waits for rclpy's destroy_node before the process exits without it.
 DESTROY_TIMEOUT_S = 5.0
+#: How long the whole teardown of a node process may take, from the end of its spin to the
+#: process's exit (bringup's Graph.stop waits 30 s for every process before its SIGKILL).
+TEARDOWN_TIMEOUT_S = 15.0
+
+
+def _exit_if_teardown_hangs(exit_code: list) -> None:
+    """A daemon timer: if the process still runs TEARDOWN_TIMEOUT_S from now, say so, dump every
+    thread's stack to stderr (the node's log) and exit at once with ``exit_code[0]`` (read then,
+    so the code set later in the teardown is the one used). A daemon thread keeps running while
+    the interpreter joins the non-daemon ones at exit, so this also bounds that join."""
+    def fire():
+        sys.stderr.write(f"teardown did not finish within {TEARDOWN_TIMEOUT_S} s; exiting with code "
+                         f"{exit_code[0]} without it\n")
+        faulthandler.dump_traceback(all_threads=True)
+        sys.stdout.flush()
+        sys.stderr.flush()
+        os._exit(exit_code[0])
+    t = threading.Timer(TEARDOWN_TIMEOUT_S, fire)
+    t.daemon = True
+    t.name = "teardown_watchdog"
+    t.start()
 
 
 def _returns_within(fn: Callable[[], object], timeout_s: float) -> bool:

@@ -56,7 +56,7 @@ def graph(tmp_path_factory, domain_id_module):
     with GraphSession(BAGS / SUITE[0].name, log_dir, domain_id=domain_id_module, timeout_s=120) as s:
         s.player_codes = []
         yield s
-    assert all(code == 0 for code in s.exit_codes.values()), s.exit_codes
+    assert not s.unclean_exits(), s.unclean_exits()
     assert all(code == 0 for code in s.player_codes), s.player_codes
 
 

@@ -24,7 +24,7 @@ def test_ten_clients_twenty_plans_each(domain_id, tmp_path):
         r = run_load(s, clients=10, requests=20, timeout_s=STEADY_TIMEOUT_S)
         print(json.dumps(r, indent=1))
         assert not s.graph.dead(), s.graph.dead()
-    assert all(code == 0 for code in s.exit_codes.values()), s.exit_codes
+    assert not s.unclean_exits(), s.unclean_exits()
     assert r["sent"] == 200 and r["answered"] == 200 and r["lost"] == 0 and r["duplicates"] == 0, r
     assert set(r["statuses"]) <= {st.name for st in Status}
     # under load the plans are the same plans: nearly all succeed (sampling is stochastic)
@@ -42,7 +42,7 @@ def test_overload_every_request_answered_by_its_deadline(domain_id, tmp_path):
         assert not s.graph.dead(), s.graph.dead()
         # after the storm the planner still plans
         assert s.plan(timeout_s=60.0).status == Status.SUCCESS
-    assert all(code == 0 for code in s.exit_codes.values()), s.exit_codes
+    assert not s.unclean_exits(), s.unclean_exits()
     for c in cases:
         assert c["unanswered"] == 0 and c["answered"] == c["requests"], c
         assert set(c["statuses"]) <= {"SUCCESS", "TIMEOUT", "BUSY"}, c

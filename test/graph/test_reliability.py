@@ -67,7 +67,7 @@ def test_killed_generators_then_restarted(domain_id, tmp_path):
             wait_for(cli.service_is_ready, 60, what=f"{ns}/generate_grasps after restart")
         assert plan_until_success(s).status == Status.SUCCESS
     # the restarted generators replaced the killed ones: every process shuts down cleanly
-    assert all(code == 0 for code in s.exit_codes.values()), {k: v for k, v in s.exit_codes.items() if v != 0}
+    assert not s.unclean_exits(), s.unclean_exits()
 
 
 def set_parameter(s, node: str, name: str, value):
@@ -119,7 +119,7 @@ def test_camera_killed_no_data_within_the_freshness_limit_then_recovery(domain_i
         r = set_parameter(s, "/part_grounding", "grounding.checkpoint", "/tmp/other.pt")
         assert not r.successful and "read-only" in r.reason, r.reason
         assert plan_until_success(s).status == Status.SUCCESS
-    assert all(code == 0 for code in s.exit_codes.values()), {k: v for k, v in s.exit_codes.items() if v != 0}
+    assert not s.unclean_exits(), s.unclean_exits()
 
 
 def test_planner_killed_under_its_client_then_restarted(domain_id, tmp_path):
@@ -174,4 +174,4 @@ def test_degraded_bag_still_plans(domain_id, tmp_path):
     with GraphSession(tmp_path / "bad", tmp_path / "logs", domain_id=domain_id, timeout_s=120) as s:
         res = plan_until_success(s)
         assert res.status == Status.SUCCESS, res.message
-    assert all(code == 0 for code in s.exit_codes.values()), {k: v for k, v in s.exit_codes.items() if v != 0}
+    assert not s.unclean_exits(), s.unclean_exits()

@@ -1,5 +1,6 @@
-"""Node teardown (nodes.common.run): a node whose rclpy destroy_node hangs still exits, with its
-own exit code, instead of waiting for bringup's SIGKILL."""
+"""Node teardown (nodes.common.run): a node whose rclpy destroy_node hangs, or whose process
+cannot finish its exit (a thread the interpreter waits for), still exits, with its own exit
+code and every thread's stack in its log, instead of waiting for bringup's SIGKILL."""
 from __future__ import annotations
 
 import signal
@@ -11,10 +12,10 @@ import time
 import pytest
 from rosharness import ROOT, ros_env, wait_for
 
-from grasp_nodes.nodes.common import DESTROY_TIMEOUT_S, _returns_within
+from grasp_nodes.nodes.common import DESTROY_TIMEOUT_S, TEARDOWN_TIMEOUT_S, _returns_within
 
 SCRIPT = textwrap.dedent("""
-    import sys, time
+    import sys, threading, time
     from rclpy.node import Node
     from grasp_nodes.nodes.common import run
 
@@ -36,11 +37,17 @@ SCRIPT = textwrap.dedent("""
                 time.sleep(120)
             return super().destroy_node()
 
+        def close(self):
+            if sys.argv[1] == "hang_exit":
+                # a non-daemon thread the interpreter joins at exit, as it joins an executor's
+                # worker that is stuck in a library call
+                threading.Thread(target=time.sleep, args=(120,), name="stuck_worker").start()
+
     sys.exit(run(Stuck))
 """)
 
 
-@pytest.mark.parametrize("mode", ["hang", "clean"])
+@pytest.mark.parametrize("mode", ["hang", "hang_exit", "clean"])
 def test_a_node_whose_destroy_hangs_still_exits_with_its_code(mode, domain_id, tmp_path):
     script = tmp_path / "probe.py"
     script.write_text(SCRIPT)
@@ -59,8 +66,11 @@ def test_a_node_whose_destroy_hangs_still_exits_with_its_code(mode, domain_id, t
     assert code == 3, err[-2000:]
     if mode == "hang":
         assert "destroy_node did not return" in err and DESTROY_TIMEOUT_S <= dt < 60, (dt, err[-2000:])
+    elif mode == "hang_exit":
+        assert "teardown did not finish" in err and TEARDOWN_TIMEOUT_S <= dt < 60, (dt, err[-2000:])
+        assert "in _shutdown" in err, err[-2000:]   # the stacks say where: the interpreter's join
     else:
-        assert "destroy_node did not return" not in err, err[-2000:]
+        assert "did not return" not in err and "did not finish" not in err, err[-2000:]
 
 
 def test_returns_within_reports_a_hang_and_reraises_an_error():
