@@ -338,15 +338,47 @@ def part_contact_mask(poses, cloud, part_cloud, gripper, tol: float = 0.005,
     2 mm; docs/diffusion.md)."""
     if len(poses) == 0:
         return np.zeros(0, bool)
-    loc, inside = _closing_region(poses, cloud, gripper, margin=-pad_inset)
-    x = loc[..., 0]
-    ok = inside.any(1)
-    i_hi = np.where(inside, x, -np.inf).argmax(1)
-    i_lo = np.where(inside, x, np.inf).argmin(1)
+    poses = np.asarray(poses, float).reshape(-1, 4, 4)
+    cloud = np.asarray(cloud, float).reshape(-1, 3)
+    ok, i_hi, i_lo = _outermost_between_pads(poses, cloud, gripper, margin=-pad_inset)
     tree = cKDTree(part_cloud)
     d_hi = tree.query(cloud[i_hi])[0]
     d_lo = tree.query(cloud[i_lo])[0]
     return ok & (d_hi < tol) & (d_lo < tol)
+
+
+def _outermost_between_pads(poses, cloud, gripper, margin):
+    """(ok, i_hi, i_lo), each (N,): whether any cloud point lies in each grasp's closing region
+    (:func:`_closing_region` with ``margin``), and the indices of its points furthest along +x
+    and -x there (the lowest index among equals; 0 where none). Above _DENSE_LIMIT poses x points
+    only the points within the region's bounding sphere are transformed, one flat array for
+    all grasps: the same answer without the (N,P) array (700 screened copies on a 4000-point
+    kettle cloud: 3-4 s dense)."""
+    if len(poses) * len(cloud) <= _DENSE_LIMIT:
+        loc, inside = _closing_region(poses, cloud, gripper, margin=margin)
+        x = loc[..., 0]
+        return (inside.any(1), np.where(inside, x, -np.inf).argmax(1), np.where(inside, x, np.inf).argmin(1))
+    n = len(poses)
+    r = float(np.linalg.norm([gripper.max_width / 2, gripper.pad_width / 2 + max(margin, 0.0),
+                              gripper.pad_length / 2])) + 1e-9
+    near = cloud_index(cloud)[0].query_ball_point(poses[:, :3, 3], r, return_sorted=True)
+    counts = np.fromiter((len(a) for a in near), int, n)
+    g = np.repeat(np.arange(n), counts)
+    idx = np.concatenate([np.asarray(a, int) for a in near]) if counts.any() else np.zeros(0, int)
+    R, t = poses[g, :3, :3], poses[g, :3, 3]
+    loc = np.einsum("mji,mj->mi", R, cloud[idx] - t)
+    inside = ((np.abs(loc[:, 0]) < gripper.max_width / 2)
+              & (np.abs(loc[:, 1]) < gripper.pad_width / 2 + margin)
+              & (np.abs(loc[:, 2]) < gripper.pad_length / 2))
+    g, idx, x = g[inside], idx[inside], loc[inside, 0]
+    ok = np.zeros(n, bool)
+    ok[g] = True
+    i_hi, i_lo = np.zeros(n, int), np.zeros(n, int)
+    for out, key in ((i_hi, -x), (i_lo, x)):
+        order = np.lexsort((idx, key, g))              # per grasp: the extreme x, then the lowest index
+        first = order[np.r_[True, g[order][1:] != g[order][:-1]]] if len(order) else order
+        out[g[first]] = idx[first]
+    return ok, i_hi, i_lo
 
 
 @dataclass(frozen=True)

@@ -225,6 +225,35 @@ def test_part_contact_needs_the_contact_inside_the_pad():
         assert part_contact_mask(H, rod, rod, g)[0] == expect
 
 
+def test_part_contact_cropped_to_the_closing_region_is_the_dense_answer():
+    """Many grasps on a large cloud take the KD-tree crop (each grasp transforms only the points
+    in its closing region's bounding sphere): the same contacts as the dense (N,P) array,
+    ties included (repeated points: the lowest index among equal extremes)."""
+    from scipy.spatial.transform import Rotation
+    g = load_gripper("baxter_electric")
+    rng = np.random.default_rng(3)
+    for repeated in (False, True):
+        u = rng.normal(size=(3000, 3))
+        cloud = 0.12 * u / np.linalg.norm(u, axis=1, keepdims=True) * rng.uniform(0.3, 1.0, (3000, 1))
+        cloud = np.r_[cloud, cloud[::-2]] if repeated else cloud
+        P = np.tile(np.eye(4), (200, 1, 1))
+        P[:, :3, :3] = Rotation.random(200, random_state=4).as_matrix()
+        P[:, :3, 3] = cloud[rng.integers(0, len(cloud), 200)] + rng.normal(0, 0.01, (200, 3))
+        P[:5, :3, 3] += 1.0                          # and grasps with nothing between the pads
+        assert len(P) * len(cloud) > cloud_geometry._DENSE_LIMIT
+        for margin in (-0.002, 0.004):
+            loc, inside = cloud_geometry._closing_region(P, cloud, g, margin=margin)
+            x = loc[..., 0]
+            dense = (inside.any(1), np.where(inside, x, -np.inf).argmax(1), np.where(inside, x, np.inf).argmin(1))
+            crop = cloud_geometry._outermost_between_pads(P, cloud, g, margin)
+            assert 0 < dense[0].sum() < len(P) and not dense[0][:5].any()
+            for a, b in zip(dense, crop):
+                np.testing.assert_array_equal(a, b)
+        part = cloud[cloud[:, 2] > 0.02]
+        on = part_contact_mask(P, cloud, part, g)
+        assert 0 < on.sum() < len(P)
+
+
 def _bar(x0, x1, n=400, seed=0):
     """Points of a 12 mm-long bar along y whose faces across the jaw lie at x0 and x1."""
     rng = np.random.default_rng(seed)
