@@ -7,9 +7,10 @@ apply the upright rotation, repair every connected component and union them
 (:mod:`.geometry`), drop onto z=0 with the footprint's xy bounding-box centre at the
 origin, label faces with the entry's rule (:mod:`.labels`), then mass (the manifest's
 product mass, or its density x volume), COM and inertia from the closed mesh at uniform
-density, and one convex hull per part instance for physics engines."""
+density, and the mesh's convex decomposition as its collision pieces (:mod:`.decompose`)."""
 from __future__ import annotations
 
+import dataclasses
 from pathlib import Path
 
 import numpy as np
@@ -55,9 +56,12 @@ def assemble(entry: MeshEntry, root: Path | None = None):
 
 
 def instance_from_mesh(V, F, category: str, rule: str, *, mass_kg=None, density=None,
-                       params=None) -> ObjectInstance:
+                       params=None, decompose=None) -> ObjectInstance:
     """ObjectInstance from a closed upright mesh (metres): rest on z=0, centre the footprint,
-    label with ``rule``, mass/COM/inertia at uniform density, hulls per part instance."""
+    label with ``rule``, mass/COM/inertia at uniform density. Collision pieces: with
+    ``decompose`` (a function of the placed V, F returning convex vertex sets,
+    :func:`.decompose.convex_decomposition`) those pieces, each labelled with the part of the
+    faces it holds (:func:`.decompose.label_pieces`); without, one hull per part instance."""
     import trimesh
     from scipy.spatial import ConvexHull
     V = np.asarray(V, float)
@@ -79,7 +83,11 @@ def instance_from_mesh(V, F, category: str, rule: str, *, mass_kg=None, density=
     tm.density = rho
     fp, fpi = label_mesh(rule, V, F, category)
     pieces, ppart, pinst = [], [], []
-    for lab, inst in sorted(set(zip(fp.tolist(), fpi.tolist()))):
+    if decompose is not None:
+        from .decompose import label_pieces
+        pieces = [np.asarray(p, float) for p in decompose(V, F)]
+        ppart, pinst = label_pieces(pieces, V, F, fp, fpi)
+    for lab, inst in ([] if decompose is not None else sorted(set(zip(fp.tolist(), fpi.tolist())))):
         pts = V[np.unique(F[(fp == lab) & (fpi == inst)])]
         try:
             pts = pts[ConvexHull(pts).vertices]
@@ -99,17 +107,31 @@ def instance_from_mesh(V, F, category: str, rule: str, *, mass_kg=None, density=
 
 
 def build_object(entry: MeshEntry, root: Path | None = None, return_extra: bool = False):
-    """The ObjectInstance of one manifest entry (files must be fetched)."""
+    """The ObjectInstance of one manifest entry (files must be fetched); its collision pieces
+    are the mesh's convex decomposition (:mod:`.decompose`, cached under the realset root)."""
+    from .decompose import DecompositionError, convex_decomposition
+    from .manifest import cache_root
     pieces = assemble(entry, root)
     rep = RepairReport(components=len(pieces))
     fixed = [repair_component(m, rep) for m, _ in pieces]
     m = union_components(fixed, rep)
-    obj = instance_from_mesh(
-        m.vertices, m.faces, entry.category, entry.rule, mass_kg=entry.mass_kg,
-        density=entry.density_kg_m3,
-        params={"realset_id": entry.id, "package": entry.package,
-                "files": [f.path for f in entry.files], "repair": rep.summary(),
-                "scale": entry.scale, "upright_euler_deg": entry.upright_euler_deg})
+    cache = (root or cache_root()) / "coacd"
+    kw = dict(mass_kg=entry.mass_kg, density=entry.density_kg_m3,
+              params={"realset_id": entry.id, "package": entry.package,
+                      "files": [f.path for f in entry.files], "repair": rep.summary(),
+                      "scale": entry.scale, "upright_euler_deg": entry.upright_euler_deg})
+    try:
+        obj = instance_from_mesh(m.vertices, m.faces, entry.category, entry.rule,
+                                 decompose=lambda V, F: convex_decomposition(V, F, cache), **kw)
+        collision = "coacd"
+    except DecompositionError as e:
+        if "make realset" in str(e):
+            raise
+        # a mesh CoACD cannot cut keeps one hull per part instance (the Meta-World laptop: two
+        # slabs, whose hulls are their shape); the object's params say which it has
+        obj = instance_from_mesh(m.vertices, m.faces, entry.category, entry.rule, **kw)
+        collision = f"part hulls ({e})"
+    obj = dataclasses.replace(obj, params={**obj.params, "collision_pieces": collision})
     if not return_extra:
         return obj
     return obj, rep, pieces

@@ -223,6 +223,53 @@ def test_instance_from_mesh_is_a_valid_object():
     assert obj2.mass == pytest.approx(0.3) and np.allclose(obj2.com, obj.com)
 
 
+def test_decomposed_pieces_take_the_part_of_the_faces_they_hold(tmp_path):
+    # the judge's collision pieces for a real mesh: a torus handle cut into pieces around its
+    # loop (as a convex decomposition does) leaves the loop open, and each piece takes the
+    # part of the faces it holds; computed once, then read from the cache
+    from scipy.spatial import ConvexHull
+
+    from grasp_nodes.realset.decompose import convex_decomposition, label_pieces
+    m, _ = _mug()
+    u = trimesh.boolean.union([trimesh.Trimesh(m.vertices, m.faces[sl]) for sl in _mug()[1]],
+                              engine="manifold")
+    calls = []
+
+    def cut(V, F, threshold):
+        calls.append(threshold)
+        cen = V[F].mean(1)
+        x0, z0 = V[:, 0].min() + 0.04, V[:, 2].min()          # the body's axis, wherever the mesh is
+        body = np.hypot(cen[:, 0] - x0, cen[:, 1]) < 0.0415
+        ang = np.arctan2(cen[:, 2] - z0 - 0.05, cen[:, 0] - x0 - 0.05)
+        out = [V[np.unique(F[body])]]
+        for k in range(8):                           # the handle's faces in eight sectors
+            sel = ~body & (ang >= -np.pi + k * np.pi / 4) & (ang < -np.pi + (k + 1) * np.pi / 4)
+            if sel.sum() >= 4:
+                out.append(V[np.unique(F[sel])])
+        return out
+    pieces = convex_decomposition(u.vertices, u.faces, tmp_path, run=cut)
+    again = convex_decomposition(u.vertices, u.faces, tmp_path, run=cut)
+    assert len(calls) == 1 and len(again) == len(pieces) and all(np.array_equal(a, b) for a, b in zip(pieces, again))
+    obj = instance_from_mesh(u.vertices, u.faces, "mug", "mug_handle", density=2300.0,
+                             decompose=lambda V, F: convex_decomposition(V, F, tmp_path / "placed", run=cut))
+    h = obj.part_names.index("handle")
+    assert len(obj.convex_pieces) >= 6 and obj.convex_piece_part.count(h) >= 5
+    assert obj.convex_piece_part.count(obj.part_names.index("body")) >= 1
+    # the loop's hole (the handle's centre) is inside no piece, as it is in the mesh; the one
+    # hull of the handle that the pieces replace holds it
+    hole = np.array([[0.05, 0.0, 0.05]]) + np.asarray(obj.params["origin_shift"])
+    inside = [bool((ConvexHull(p).equations[:, :3] @ hole[0] + ConvexHull(p).equations[:, 3]).max() < 0)
+              for p in obj.convex_pieces]
+    assert not any(inside)
+    hulls = instance_from_mesh(u.vertices, u.faces, "mug", "mug_handle", density=2300.0)
+    hp = [p for p, lab in zip(hulls.convex_pieces, hulls.convex_piece_part) if lab == h]
+    assert any((ConvexHull(p).equations[:, :3] @ hole[0] + ConvexHull(p).equations[:, 3]).max() < 0 for p in hp)
+    parts, _ = label_pieces(obj.convex_pieces, obj.vertices, obj.faces, obj.face_part, obj.face_part_instance)
+    assert parts == list(obj.convex_piece_part)
+    with pytest.raises(ValueError, match="fewer than 4"):
+        convex_decomposition(u.vertices, u.faces, None, run=lambda V, F, t: [V[:3]])
+
+
 # --- the manifest ------------------------------------------------------------------------
 
 def _raw():
