@@ -25,6 +25,7 @@ import numpy as np
 #: samples inside the pieces then match those inside the mesh (0-10 against 0-4 of 54).
 THRESHOLD = 0.05
 SEED = 0
+PREPROCESS_MODES = ("off", "auto", "on")     # tried in this order (see _run_coacd)
 
 
 class DecompositionError(RuntimeError):
@@ -46,7 +47,9 @@ np.savez(sys.argv[2], points=np.concatenate(pts), counts=np.array([len(p) for p 
 def _run_coacd(V: np.ndarray, F: np.ndarray, threshold: float) -> list[np.ndarray]:
     """CoACD in a child process: on some meshes its C++ asserts and aborts the process (the
     Meta-World laptop, in its triangle intersection test), which a child turns into an error
-    here; its own mesh preprocessing ("auto") first, a forced manifold remesh ("on") second.
+    here. No preprocessing first ("off": the realset's meshes are watertight after repair, and
+    CoACD's voxel remesh, "auto", thickened thin walls by 1-4 mm: a 3.3 mm bowl rim became
+    5.4 mm, 3.4 mm with "off"), then its own choice ("auto"), then a forced remesh ("on").
     (A child also keeps CoACD's C++ runtime away from open3d's: imported first, CoACD makes a
     later open3d import fail with std::bad_cast.)"""
     import subprocess
@@ -56,7 +59,7 @@ def _run_coacd(V: np.ndarray, F: np.ndarray, threshold: float) -> list[np.ndarra
         src, dst = Path(tmp) / "mesh.npz", Path(tmp) / "pieces.npz"
         np.savez(src, V=np.asarray(V, float), F=np.asarray(F, np.int64))
         errors = []
-        for mode in ("auto", "on"):
+        for mode in PREPROCESS_MODES:
             r = subprocess.run([sys.executable, "-c", _CHILD, str(src), str(dst), str(threshold), str(SEED), mode],
                                capture_output=True, text=True)
             if r.returncode == 0 and dst.exists():
@@ -73,7 +76,7 @@ def _key(V: np.ndarray, F: np.ndarray, threshold: float) -> str:
     h = hashlib.sha256()
     h.update(np.ascontiguousarray(V, np.float64).tobytes())
     h.update(np.ascontiguousarray(F, np.int64).tobytes())
-    h.update(f"coacd threshold={threshold} seed={SEED}".encode())
+    h.update(f"coacd threshold={threshold} seed={SEED} preprocess={','.join(PREPROCESS_MODES)}".encode())
     return h.hexdigest()[:24]
 
 
