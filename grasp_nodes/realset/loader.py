@@ -87,15 +87,16 @@ def instance_from_mesh(V, F, category: str, rule: str, *, mass_kg=None, density=
         from .decompose import label_pieces
         pieces = [np.asarray(p, float) for p in decompose(V, F)]
         ppart, pinst = label_pieces(pieces, V, F, fp, fpi)
-    for lab, inst in ([] if decompose is not None else sorted(set(zip(fp.tolist(), fpi.tolist())))):
-        pts = V[np.unique(F[(fp == lab) & (fpi == inst)])]
-        try:
-            pts = pts[ConvexHull(pts).vertices]
-        except Exception:  # noqa: BLE001 - a flat patch keeps all its points
-            pass
-        pieces.append(pts)
-        ppart.append(int(lab))
-        pinst.append(int(inst))
+    else:
+        for lab, inst in sorted(set(zip(fp.tolist(), fpi.tolist()))):
+            pts = V[np.unique(F[(fp == lab) & (fpi == inst)])]
+            try:
+                pts = pts[ConvexHull(pts).vertices]
+            except Exception:  # noqa: BLE001 - a flat patch keeps all its points
+                pass
+            pieces.append(pts)
+            ppart.append(int(lab))
+            pinst.append(int(inst))
     parts = load_vocabulary().categories[category].parts
     return ObjectInstance(
         category=category, part_names=tuple(parts), vertices=V, faces=F, face_part=fp,
