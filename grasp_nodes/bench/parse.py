@@ -20,12 +20,18 @@ DATA = "benchmarks/data/instructions.yaml"
 #: the hand-written held-out set of session 6 (split "fresh"), kept apart from DATA and the
 #: calibration set: written before that session's parser changes, nothing tuned on it
 FRESH = "benchmarks/data/instructions_fresh.yaml"
+#: the independent sets of session 18 (splits "indep_dev", "indep_test"): written by a writer who
+#: saw only the label space and the labelling conventions (no parser code, no other set), dealt
+#: at random into a development part (its misses may be read and worked on) and a test part
+#: (scored, its items never read while changing the parser); docs/parser.md
+INDEP = ("benchmarks/data/instructions_indep_dev.yaml", "benchmarks/data/instructions_indep_test.yaml")
+INDEP_SPLITS = ("indep_dev", "indep_test")
 
 
 def load_set(path=None) -> list[dict]:
-    """The evaluation set: ``path``, or DATA and FRESH together."""
+    """The evaluation set: ``path``, or DATA, FRESH and the INDEP sets together."""
     items = []
-    for p in ([path] if path else [project_root() / DATA, project_root() / FRESH]):
+    for p in ([path] if path else [project_root() / f for f in (DATA, FRESH, *INDEP)]):
         with open(p, encoding="utf-8") as fh:
             items += yaml.safe_load(fh)["instructions"]
     return items
@@ -63,18 +69,21 @@ def evaluate(parser, items: list[dict]) -> tuple[dict, list[dict]]:
         ok["split"] = it.get("split", "main")
         rows.append(ok)
         if not ok["all"]:
-            fails.append({"text": it["text"], "expected": {k: it[k] for k in
+            fails.append({"split": ok["split"], "text": it["text"], "expected": {k: it[k] for k in
                           ("object", "parts", "mode", "arm", "status")}, "got": r.to_json_dict()})
     out = {}
+    # the unprefixed figures: DATA and FRESH (as before the independent sets came)
+    own = [r for r in rows if r["split"] not in INDEP_SPLITS]
+    out["n"] = len(own)
     for f in ("object", "parts", "mode", "arm", "status"):
-        out[f"{f}_acc"] = _acc(rows, f)
-    out["all_fields_acc"] = _acc(rows, "all")
-    attr = [v for r in rows for k, v in r.items() if k.startswith("attr_")]
+        out[f"{f}_acc"] = _acc(own, f)
+    out["all_fields_acc"] = _acc(own, "all")
+    attr = [v for r in own for k, v in r.items() if k.startswith("attr_")]
     out["attributes_acc"] = round(sum(attr) / len(attr), 4) if attr else None
-    for split in ("main", "heldout", "fresh"):
+    for split in ("main", "heldout", "fresh", *INDEP_SPLITS):
         sub = [r for r in rows if r["split"] == split]
         out[f"{split}_n"] = len(sub)
-        for f in ("object", "parts", "mode", "all"):
+        for f in ("object", "parts", "mode", "all", *(("arm", "status") if split in INDEP_SPLITS else ())):
             key = f"{split}_{'all_fields' if f == 'all' else f}_acc"
             out[key] = _acc(sub, f)
     return out, fails
@@ -104,14 +113,15 @@ def run(quick: bool = False) -> dict:
         t = time.perf_counter()
         parser.parse(it["text"])
         warm.append((time.perf_counter() - t) * 1e3)
-    res = {"n": len(items), **acc,
+    res = {**acc, "timed_n": len(items),
            "median_ms": round(statistics.median(warm), 3), "p90_ms": round(_pct(warm, 0.9), 3),
            "max_ms": round(max(warm), 3),
            "cold_median_ms": round(statistics.median(cold), 3),
            "cold_p90_ms": round(_pct(cold, 0.9), 3), "cold_max_ms": round(max(cold), 3),
            "warm_up_s": round(warm_s, 2), "torch_threads": torch.get_num_threads(),
-           "n_failures": len(fails)}
-    if os.environ.get("GRASP_NODES_BENCH_VERBOSE"):     # print every miss with what came back
-        for f in fails:
-            print(f)
+           "n_failures": sum(f["split"] not in INDEP_SPLITS for f in fails)}
+    if os.environ.get("GRASP_NODES_BENCH_VERBOSE"):     # print every miss with what came back,
+        for f in fails:                                  # except the independent test part's
+            if f["split"] != "indep_test":
+                print(f)
     return res

@@ -41,6 +41,7 @@ COMPOUND_THRESHOLD = 0.40
 # category word among its hypernyms within this many levels is read as that category
 # ("teakettle" is a kind of kettle, "maul" a kind of hammer)
 WORDNET_MAX_DEPTH = 2
+WORDNET_VETO = True
 # the query side: an unknown object phrase is embedded in these contexts and averaged
 OBJECT_TEMPLATES = ("a {}", "pick up the {}")
 PART_CONTEXT = "the {} of a {}"
@@ -54,8 +55,34 @@ _BOUNDARY_WORDS = frozenset({"and", "or", "then", "but", "after", "before", "onc
 #: part preposition introduces it again ("..., or by the spout")
 _CLAUSE_STARTERS = frozenset({"because", "since", "as", "while", "though", "although", "so", "but", "mind",
                               "careful", "watch"})
+#: words that make the words after a clause punctuation a clause of their own ("the spout is
+#: hot"): copulas, auxiliaries and the states a part is warned about
+_PREDICATE_WORDS = frozenset("""is are was were be been being am isnt arent wasnt seems looks feels gets
+can could will would may might should must has have had does did dont cant wont hot sharp greasy wet
+slippery fragile loose broken cracked dirty sticky warm burning""".split())
 #: counts that name one instance of a (repeated) part: "by one handle", "by either handle"
 _ONE_WORDS = frozenset({"one", "single", "either", "a", "an"})
+
+
+#: words before "hand" that make it the noun ("your left hand", "one hand on the lid")
+_HAND_NOUN_BEFORE = frozenset({"your", "my", "his", "her", "their", "our", "one", "left", "right", "other",
+                               "each", "both", "free", "a", "an", "the", "two", "either", "single", "same"})
+_HAND_OBJECTS = frozenset({"me", "us", "him", "her", "them", "it", "over"})
+
+
+def _grasp_verb(t: list[str], i: int) -> str | None:
+    """The grasp verb token ``t[i]`` inflects, or None. "handle" and "grip" are verbs only
+    before a determiner ("grip the mug", not "grip first"); "hand" only before its object or
+    a determiner and not after a determiner, a count or a side ("hand me the mug", not "with
+    your left hand, lift ...")."""
+    lemma = L.verb_lemma(t[i], L.GRASP_VERBS)
+    nxt = t[i + 1] if i + 1 < len(t) else ""
+    if lemma in ("handle", "grip") and nxt and nxt not in L.DETERMINERS:
+        return None
+    if lemma == "hand" and (nxt not in L.DETERMINERS and nxt not in _HAND_OBJECTS
+                            or (i > 0 and t[i - 1] in _HAND_NOUN_BEFORE)):
+        return None
+    return lemma
 
 
 @dataclass
@@ -175,6 +202,7 @@ class EmbeddedParser:
             if e["parts"] and len(k) == 1:
                 for p in e["parts"]:
                     self._part_words.setdefault(p, set()).add(k[0])
+        self._part_words_all = frozenset(w for ws in self._part_words.values() for w in ws)
 
     @property
     def embedder(self) -> CachedEmbedder:
@@ -419,9 +447,8 @@ class EmbeddedParser:
                     return "relational", j
                 j -= 1
                 continue
-            lemma = L.verb_lemma(w, L.GRASP_VERBS)
-            if lemma is not None and not (lemma in ("handle", "grip") and j + 1 < len(t)
-                                          and t[j + 1] not in L.DETERMINERS):
+            lemma = _grasp_verb(t, j)
+            if lemma is not None:
                 back = self._window(t, j, 3)
                 if any(b in L.NEGATORS or b in ("dont", "cant", "wont") for b in back):
                     return "negated", j
@@ -435,6 +462,9 @@ class EmbeddedParser:
                 return "other_verb", j
             if w in L.NEGATORS or w in ("dont", "cant", "wont"):
                 return "negated", j
+            if w == "over" and j > 0 and _grasp_verb(t, j - 1) is not None:
+                j -= 1                            # "hand over the bottle": a particle
+                continue
             if w in L.RELATIONAL or w in L.SUBORDINATORS:
                 return "relational", j
             if w in ("and", "or", "nor"):
@@ -484,9 +514,7 @@ class EmbeddedParser:
         covered = {j for m in mentions for j in range(m.start, m.end)}
         starts = []
         for i, w in enumerate(t):
-            lemma = L.verb_lemma(w, L.GRASP_VERBS)
-            if lemma is None or (lemma in ("handle", "grip") and i + 1 < len(t)
-                                 and t[i + 1] not in L.DETERMINERS):
+            if _grasp_verb(t, i) is None:
                 continue
             back = self._window(t, i, 3)
             if any(b in L.NEGATORS or b in L.SUBORDINATORS or b == "dont" for b in back):
@@ -590,7 +618,7 @@ class EmbeddedParser:
         s = slot[0] - 1
         while s >= 0 and (ctx.toks[s] in _MODIFIER_SKIP or ctx.toks[s] in L.POLITE):
             s -= 1
-        return s >= 0 and L.verb_lemma(ctx.toks[s], L.GRASP_VERBS) is not None
+        return s >= 0 and _grasp_verb(ctx.toks, s) is not None
 
     def _looks_foreign(self, ctx: _Ctx) -> bool:
         words = [w for w in ctx.raw if w.isalpha()]
@@ -702,6 +730,16 @@ class EmbeddedParser:
         if hit is not None and (not near_synonym or hit[1] == 1):
             # what the word IS (a hypernym) outweighs what its vector is near
             return self._wordnet_accept(ctx, slot, phrase, hit)
+        if WORDNET_VETO and hit is None and senses and accept and not near_synonym \
+                and self.wordnet is not None and self.wordnet.senses(phrase.lower()):
+            # WordNet knows the word as an artefact and files it under no category: what it is
+            # outweighs what its vector is near ("scissors" are an edge tool, not a knife); only
+            # for the whole phrase, not its last word's senses ("serving board": a board)
+            kinds = ", ".join(dict.fromkeys(l for d, ls in senses[0].hypernyms if d == 1 for l in ls[:1]))
+            return failure(Status.UNKNOWN_OBJECT,
+                           f"unknown object '{phrase}': a kind of {kinds} in WordNet, none of the "
+                           f"categories (the nearest by embedding: {name} {sim:.2f})",
+                           object_phrase=phrase, confidence=float(max(sim, 0.0)))
         head = self._compound_head(ctx.toks[slot[1] - 1])
         if not accept and head is not None and head in scores and scores[head] >= COMPOUND_THRESHOLD \
                 and scores[head] >= sim - self.object_margin:
@@ -774,6 +812,16 @@ class EmbeddedParser:
                 continue
             if pm.is_cat and pm.cats:
                 continue                          # it was used as an object word
+            if pm.end - pm.start == 1 and _grasp_verb(t, pm.start) is not None and pm.end < len(t) \
+                    and t[pm.end] in L.DETERMINERS:
+                continue                          # "grip the kettle": the verb, not a part
+            if pm.end <= target.start and self._in_another_clause(t, pm.end, target.start) \
+                    and not self._after_part_prep(t, pm.start):
+                ctx.notes.append(f"'{pm.surface}' is mentioned, not asked for")
+                continue                          # "the pan handle is greasy, so pick the pan up ..."
+            if self._governed_by_other_verb(t, pm.start):
+                ctx.notes.append(f"'{pm.surface}' is mentioned, not asked for")
+                continue                          # "... and keep clear of the blade"
             if last_end is not None and self._in_another_clause(t, last_end, pm.start):
                 ctx.notes.append(f"'{pm.surface}' is mentioned, not asked for")
                 continue
@@ -847,13 +895,48 @@ class EmbeddedParser:
     @staticmethod
     def _in_another_clause(t: list[str], after: int, start: int) -> bool:
         """True when a clause boundary (punctuation or a clause starter) lies between the last
-        part asked for (ending at ``after``) and a part mention at ``start``, and no part
-        preposition introduces the mention after that boundary."""
+        part asked for (ending at ``after``) and a part mention at ``start``, no part
+        preposition introduces the mention after that boundary, and the words after a
+        punctuation boundary make a clause of their own (a verb or a state: "..., the spout is
+        hot"), not the rest of a list ("..., cap in the other")."""
         between = t[after:start]
         cut = [k for k, w in enumerate(between) if w in L.CLAUSE_PUNCT or w in _CLAUSE_STARTERS]
         if not cut:
             return False
-        return not any(w in L.PART_PREPS for w in between[cut[-1] + 1:])
+        if any(w in L.PART_PREPS for w in between[cut[-1] + 1:]):
+            return False
+        if between[cut[-1]] in _CLAUSE_STARTERS:
+            return True
+        end = next((k for k in range(start, len(t)) if t[k] in L.CLAUSE_PUNCT or t[k] in _CLAUSE_STARTERS
+                    or t[k] in _BOUNDARY_WORDS), len(t))
+        segment = between[cut[-1] + 1:] + t[start:end]
+        return any(w in _PREDICATE_WORDS or L.verb_lemma(w, L.GRASP_VERBS | L.OTHER_VERBS) is not None
+                   for w in segment)
+
+    @staticmethod
+    def _after_part_prep(t: list[str], start: int) -> bool:
+        """A part preposition introduces the mention at ``start`` ("by its handle")."""
+        j = start - 1
+        while j >= 0 and (t[j] in L.DETERMINERS or t[j] in ("both", "two", "pair", "of")):
+            j -= 1
+        return j >= 0 and t[j] in L.PART_PREPS
+
+    @staticmethod
+    def _governed_by_other_verb(t: list[str], start: int) -> bool:
+        """The nearest word before ``start`` that says what is done to the mention (a part
+        preposition, a grasp verb, another verb or a negation), within its clause, is another
+        verb or a negation: "keep clear of the blade", "touch the rim", "without touching the
+        rim" name a part without asking to hold it by it."""
+        j = start - 1
+        while j >= 0 and t[j] not in L.CLAUSE_PUNCT:
+            if t[j] in L.PART_PREPS or _grasp_verb(t, j) is not None:
+                return False
+            if t[j] in L.NEGATORS or t[j] in ("dont", "cant"):
+                return True                       # "without touching the blade"
+            if L.verb_lemma(t[j], L.OTHER_VERBS) is not None and not t[j].endswith(("ing", "ed")):
+                return True                       # (a participle is an adjective: "the cutting side")
+            j -= 1
+        return False
 
     @staticmethod
     def _one_instance(t: list[str], start: int) -> bool:
@@ -872,7 +955,7 @@ class EmbeddedParser:
         out, j = [], pm.start - 1
         while j >= 0 and len(out) < 2 and t[j].isalpha() and j not in covered \
                 and t[j] not in L.DETERMINERS and t[j] not in L.PART_PREPS and t[j] not in L.POLITE \
-                and t[j] not in L.NEGATORS and L.verb_lemma(t[j], L.GRASP_VERBS) is None:
+                and t[j] not in L.NEGATORS and _grasp_verb(t, j) is None:
             out.insert(0, j)
             j -= 1
         return out
@@ -889,8 +972,9 @@ class EmbeddedParser:
                     j += 1
                 if j > i + 1 or (j < len(t) and t[j] not in covered):
                     starts.append(j)
-        if target.end < len(t):
-            starts.append(target.end)                       # "the mug handhold"
+        if target.end < len(t) and not (len(t[target.end]) > 4 and t[target.end].endswith(("ing", "ed"))
+                                        and t[target.end] not in self._part_words_all):
+            starts.append(target.end)                       # "the mug handhold", not "the knife lying ..."
         colour_at = {m.start for m in mentions if m.colour}
         for s in starts:
             while s < len(t) and (t[s] in L.FILLER_ADJ or t[s] in L.SIZE_WORDS or s in colour_at):

@@ -9,7 +9,7 @@ from pathlib import Path
 
 GRASP_VERBS = frozenset("""
 pick grab grasp lift hold take get raise seize carry fetch bring collect retrieve snatch clutch
-grip handle pickup hoist elevate nab secure transport clasp catch pass give""".split())
+grip handle pickup hoist elevate nab secure transport clasp catch pass give hand""".split())
 OTHER_VERBS = frozenset("""
 put place set drop release leave push pull slide open close fill pour wash clean stir cut look
 see find touch avoid ignore skip keep stack wait go turn watch move shift lower empty rinse

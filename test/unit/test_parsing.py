@@ -302,6 +302,18 @@ def test_embedding_rejects_unrelated_objects(minilm, text):
     assert r.status == Status.UNKNOWN_OBJECT and "nearest known categories" in r.message
 
 
+@pytest.mark.parametrize("text", ["grab the scissors", "take the pliers by the handle"])
+def test_wordnet_veto_on_embedding_false_accepts(minilm, text, monkeypatch):
+    """MiniLM puts scissors near a knife and pliers near a screwdriver; WordNet files them as
+    an edge tool and a hand tool, under no category: what a word is outweighs what its vector
+    is near (the embedding's match is kept only as the message's nearest)."""
+    from grasp_nodes.parsing import embedded
+    r = minilm.parse(text)
+    assert r.status == Status.UNKNOWN_OBJECT and "in WordNet, none of the categories" in r.message, r.message
+    monkeypatch.setattr(embedded, "WORDNET_VETO", False)
+    assert minilm.parse(text).ok                 # the false accept the veto removes
+
+
 def test_unresolved_part_phrase_is_no_part(minilm):
     r = minilm.parse("grab the mug by its window")
     assert r.status == Status.NO_PART and "window" in r.message
@@ -413,11 +425,44 @@ def test_evaluation_set_is_consistent():
     ("grab the bottle by the cap as the body is wet", "bottle", ("cap",), "single"),
     ("grasp the kettle by the handle and the spout", "kettle", ("handle", "spout"), "dual"),
     ("hold the kettle by the handle, and also by the spout", "kettle", ("handle", "spout"), "dual"),
+    # session 18: a part before the target, in a clause of its own, is mentioned
+    ("the mug handle is chipped, so take the mug by its body", "mug", ("body",), "single"),
+    ("by its handle, pick up the mug", "mug", ("handle",), "single"),
+    # a part another verb governs, or a negation, is mentioned
+    ("lift the pan by the handle and do not touch the body", "pan", ("handle",), "single"),
+    ("take the knife by its handle without touching the blade", "knife", ("handle",), "single"),
+    ("grab the knife by the handle and avoid the blade", "knife", ("handle",), "single"),
+    # ... but a participle before the part is an adjective
+    ("hold the cleaver by the cutting edge", "knife", ("blade",), "single"),
+    # a grasp verb that is a part word is the verb ("grip the ...")
+    ("grip the kettle by its spout", "kettle", ("spout",), "single"),
+    # after a punctuation, a list without a verb goes on asking for parts
+    ("hold the kettle with two hands: the handle in one and the spout in the other", "kettle",
+     ("handle", "spout"), "dual"),
+    ("hold the kettle by the handle; the spout is hot", "kettle", ("handle",), "single"),
 ])
 def test_parts_in_context(lex, text, obj, parts, mode):
     r = lex.parse(text)
     assert r.ok, r.message
     assert (r.object, r.parts, r.mode) == (obj, parts, mode), r.message
+
+
+@pytest.mark.parametrize("text,obj", [
+    ("hand me the spatula", "spatula"),
+    ("could you hand over the bottle that is standing beside the bowl", "bottle"),
+    ("please hand us the hammer next to the knife", "hammer"),
+    ("with your right hand, take the mug next to the bowl", "mug"),
+])
+def test_hand_as_a_grasp_verb(lex, text, obj):
+    """"hand me X" names the target; "hand" after a side, count or determiner is the noun."""
+    r = lex.parse(text)
+    assert r.ok and r.object == obj, r.message
+    assert r.arm == ("right" if "right hand" in text else None)
+
+
+def test_a_participle_after_the_object_is_no_part(lex):
+    r = lex.parse("pick up the screwdriver resting on the tray")
+    assert r.ok and (r.object, r.parts) == ("screwdriver", ("handle",)), r.message
 
 
 def test_same_place_uses_the_part_name_only(lex):
