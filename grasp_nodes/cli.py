@@ -173,8 +173,10 @@ def _cmd_bag_repair(args) -> int:
 def _cmd_bench(args) -> int:
     from .bench import BENCHMARKS, run_benchmark
     names = BENCHMARKS if args.name == "all" else [args.name]
+    if args.single_only and names != ["paper"]:
+        raise SystemExit("--single-only is an option of `bench paper` only")
     for n in names:
-        res = run_benchmark(n, quick=args.quick)
+        res = run_benchmark(n, quick=args.quick, **({"single_only": True} if args.single_only else {}))
         print(json.dumps(res, indent=2))
     return 0
 
@@ -242,6 +244,9 @@ def build_parser() -> argparse.ArgumentParser:
     p = sub.add_parser("bench", help="run a benchmark; writes benchmarks/results/NAME.json")
     p.add_argument("name", choices=list(BENCHMARKS) + ["all"])
     p.add_argument("--quick", action="store_true", help="a reduced run that finishes within a minute")
+    p.add_argument("--single-only", action="store_true",
+                   help="paper: rerun the single-arm trials only, the dual-arm trials and every oracle kept "
+                        "from the last full run's benchmarks/results/paper_trials.json (for a single-arm change)")
     p.set_defaults(func=_cmd_bench)
 
     sub.add_parser("dataset", help="generate the labelled grasp dataset (grasp-nodes dataset --help)")

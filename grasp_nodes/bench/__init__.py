@@ -36,12 +36,14 @@ def machine_info() -> dict:
     }
 
 
-def run_benchmark(name: str, quick: bool = False, out_dir=None) -> dict:
+def run_benchmark(name: str, quick: bool = False, out_dir=None, **options) -> dict:
+    """Run benchmark ``name`` (``options`` go to its ``run``: ``single_only`` for paper) and
+    write its results file."""
     if name not in BENCHMARKS:
         raise ValueError(f"unknown benchmark {name!r}; known: {', '.join(BENCHMARKS)}")
     mod = importlib.import_module(f"{__name__}.{name}")
     t0 = time.perf_counter()
-    result = mod.run(quick=quick)
+    result = mod.run(quick=quick, **options)
     result = {"benchmark": name, "quick": quick, **result,
               "wall_s": round(time.perf_counter() - t0, 2),
               "date": time.strftime("%Y-%m-%d"), **machine_info()}

@@ -15,6 +15,8 @@ lifting and shaking the object together (``physics.mujoco_trial.DualTrialModel``
 Parse and grounding run once per trial and every method gets the same scene, parse and grounding:
 
 * ``ours``: part-guided diffusion on the grounded part (dual: the two grounded regions);
+* ``ours_noslide`` (single): without the copies slid along a straight handle towards the weight
+  (``slide_to_weight`` off: the planner of session 17).
 * ``ours_nosink`` (single): the same candidates, not sunk along their approach towards the
   middle of the part between the pads (``sink`` off, ``grasping.cloud.sink_on_cloud``);
 * ``ours_nocomplete``: the same candidates, the checks on the cloud as seen (``complete_body``
@@ -82,7 +84,7 @@ import numpy as np
 
 from .tasks import DUAL, SEED_BASE, SINGLE, paper_scene, scene_seed
 
-SINGLE_METHODS = ("ours", "ours_session14", "ours_nosink", "ours_gt", "unconstrained", "antipodal")
+SINGLE_METHODS = ("ours", "ours_noslide", "ours_session14", "ours_nosink", "ours_gt", "unconstrained", "antipodal")
 DUAL_METHODS = ("ours", "ours_session14", "ours_centredualall", "ours_nocentredual", "ours_gt", "fps_knn")
 #: The earlier levers' ablations (sessions 4-7), run by `grasp-nodes bench ablations` on the
 #: same scenes and trial code (docs/paper_benchmark.md keeps their last `bench paper` figures).
@@ -392,6 +394,7 @@ ABLATION_CONFIG: dict[str, dict] = {
     "ours_face": dict(face_align_cos=0.9),       # single: pinches square to a flat bar's face first
     "ours_session13": dict(slide_off_part=False),  # single: session 13's planner (no slid copies)
     "ours_nosink": dict(sink=False),              # single: not sunk along the approach
+    "ours_noslide": dict(slide_to_weight=False),  # single: no copies slid towards the weight (session 17's)
     "ours_fcfirst": dict(fc_first=True),          # single: force-closed-on-the-cloud first (sessions 2-6)
 }
 
@@ -623,18 +626,54 @@ def plot(summary: dict, path_prefix) -> list[str]:
     return files
 
 
-def run(quick: bool = False, workers: int | None = None, trials: int | None = None) -> dict:
+def kept_rows(path) -> tuple[list[dict], dict]:
+    """From a full run's trials file: its dual-arm rows as they are, and each single-arm
+    scene's oracle by (category, seed). Raises FileNotFoundError / ValueError when the file is
+    missing or is not a full run."""
+    with open(path, encoding="utf-8") as fh:
+        old = json.load(fh)
+    dual = [r for r in old if r["mode"] == "dual"]
+    oracle = {(r["category"], r["seed"]): r["oracle"] for r in old if r["mode"] == "single" and "oracle" in r}
+    need = {(c, scene_seed(c, i)) for c in SINGLE for i in range(30)}
+    if len(dual) != 30 * len(DUAL) or not need <= set(oracle):
+        raise ValueError(f"{path} is not a full run of `bench paper` (dual rows {len(dual)}, single oracles "
+                         f"{len(need & set(oracle))} of {len(need)}): run it without --single-only first")
+    return dual, oracle
+
+
+def run(quick: bool = False, workers: int | None = None, trials: int | None = None,
+        single_only: bool = False) -> dict:
+    """``single_only``: for a change to the single-arm planner only, the single-arm trials are
+    run again (every single-arm method, no oracle) and the dual-arm trials and every oracle are
+    kept from the last full run's paper_trials.json (the dual-arm planner and the oracle did not
+    change; the output says so under ``single_only_refresh``)."""
     from ..paths import project_root, results_dir
     workers = workers or (1 if quick else max(1, min(2, os.cpu_count() or 1)))
-    tasks = tasks_for(quick, trials)
+    kept = None
+    if single_only:
+        if quick or trials:
+            raise ValueError("single_only needs the full run's scenes (no quick, no trials)")
+        path = results_dir() / "paper_trials.json"
+        kept = kept_rows(path)
+        tasks = [("single", c, i, methods_for("single"), False) for c in SINGLE for i in range(30)]
+    else:
+        tasks = tasks_for(quick, trials)
     t0 = time.perf_counter()
     rows = run_trials(tasks, workers, log=lambda s: print(s, flush=True))
+    if kept is not None:
+        dual, oracle = kept
+        for r in rows:
+            r["oracle"] = oracle[(r["category"], r["seed"])]
+        rows = rows + dual
     from ..planning.pipeline import PlannerConfig, Planner
     out = {"trials_total": len(rows), "workers": workers, "planner": f"{Planner.__module__}.{Planner.__name__}",
            "planner_config": PlannerConfig.from_cell().__dict__, "seed_base": SEED_BASE,
            "baselines_run": list(baselines_available()),
            "baselines_not_installed": [b for b in BASELINES if b not in baselines_available()],
            **summarise(rows), "trials_wall_s": round(time.perf_counter() - t0, 1)}
+    if kept is not None:
+        out["single_only_refresh"] = ("single-arm trials rerun; dual-arm trials and every oracle kept from the "
+                                      "previous full run's paper_trials.json")
     res = results_dir()
     res.mkdir(parents=True, exist_ok=True)
     with open(res / f"paper_trials{'_quick' if quick else ''}.json", "w", encoding="utf-8") as fh:

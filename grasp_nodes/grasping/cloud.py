@@ -32,7 +32,7 @@ from .quality import contact_wrenches, force_closure
 
 __all__ = ["CloudError", "EmptyCloudError", "NonFiniteCloudError", "PartNotOnObjectError",
            "MIN_POINTS", "MIN_PART_POINTS", "MAX_POINTS", "PAD_INSET", "prepare_cloud",
-           "part_on_object", "median_spacing", "grasp_widths", "part_contact_mask",
+           "part_on_object", "median_spacing", "grasp_widths", "part_contact_mask", "part_pure_mask",
            "CloudContacts", "cloud_contacts", "wrench_frame", "cloud_wrenches",
            "cloud_force_closure",
            "flat_neighbours", "gripper_box_layout", "gripper_boxes_free", "cloud_collision_free"]
@@ -350,14 +350,30 @@ def part_contact_mask(poses, cloud, part_cloud, gripper, tol: float = 0.005,
 def _outermost_between_pads(poses, cloud, gripper, margin):
     """(ok, i_hi, i_lo), each (N,): whether any cloud point lies in each grasp's closing region
     (:func:`_closing_region` with ``margin``), and the indices of its points furthest along +x
-    and -x there (the lowest index among equals; 0 where none). Above _DENSE_LIMIT poses x points
-    only the points within the region's bounding sphere are transformed, one flat array for
-    all grasps: the same answer without the (N,P) array (700 screened copies on a 4000-point
-    kettle cloud: 3-4 s dense)."""
+    and -x there (the lowest index among equals; 0 where none)."""
+    n = len(poses)
+    g, idx, loc = _between_pads(poses, cloud, gripper, margin)
+    x = loc[:, 0]
+    ok = np.zeros(n, bool)
+    ok[g] = True
+    i_hi, i_lo = np.zeros(n, int), np.zeros(n, int)
+    for out, key in ((i_hi, -x), (i_lo, x)):
+        order = np.lexsort((idx, key, g))              # per grasp: the extreme x, then the lowest index
+        first = order[np.r_[True, g[order][1:] != g[order][:-1]]] if len(order) else order
+        out[g[first]] = idx[first]
+    return ok, i_hi, i_lo
+
+
+def _between_pads(poses, cloud, gripper, margin):
+    """(g, idx, loc): every (grasp, cloud point) pair with the point in the grasp's closing
+    region (:func:`_closing_region` with ``margin``), as flat arrays: grasp index, point index
+    and the point in that grasp's frame (M,3), ordered by grasp. Above _DENSE_LIMIT poses x
+    points only the points within the region's bounding sphere are transformed: the same pairs
+    without the (N,P) array (700 screened copies on a 4000-point kettle cloud: 3-4 s dense)."""
     if len(poses) * len(cloud) <= _DENSE_LIMIT:
         loc, inside = _closing_region(poses, cloud, gripper, margin=margin)
-        x = loc[..., 0]
-        return (inside.any(1), np.where(inside, x, -np.inf).argmax(1), np.where(inside, x, np.inf).argmin(1))
+        g, idx = np.nonzero(inside)
+        return g, idx, loc[g, idx]
     n = len(poses)
     r = float(np.linalg.norm([gripper.max_width / 2, gripper.pad_width / 2 + max(margin, 0.0),
                               gripper.pad_length / 2])) + 1e-9
@@ -370,15 +386,40 @@ def _outermost_between_pads(poses, cloud, gripper, margin):
     inside = ((np.abs(loc[:, 0]) < gripper.max_width / 2)
               & (np.abs(loc[:, 1]) < gripper.pad_width / 2 + margin)
               & (np.abs(loc[:, 2]) < gripper.pad_length / 2))
-    g, idx, x = g[inside], idx[inside], loc[inside, 0]
-    ok = np.zeros(n, bool)
-    ok[g] = True
-    i_hi, i_lo = np.zeros(n, int), np.zeros(n, int)
-    for out, key in ((i_hi, -x), (i_lo, x)):
-        order = np.lexsort((idx, key, g))              # per grasp: the extreme x, then the lowest index
-        first = order[np.r_[True, g[order][1:] != g[order][:-1]]] if len(order) else order
-        out[g[first]] = idx[first]
-    return ok, i_hi, i_lo
+    return g[inside], idx[inside], loc[inside]
+
+
+PURE_TOL = 0.0025        # m: a point between the pads this near a part point is the part's
+PURE_MAX_SHARE = 0.05    # of the points between the pads, at most this share (and at least
+PURE_MIN_COUNT = 3       # this many) may be off the part for the region to count as pure
+
+
+def part_pure_mask(poses, cloud, part_cloud, gripper, tol: float = PURE_TOL, pad_inset: float = PAD_INSET,
+                   max_share: float = PURE_MAX_SHARE, min_count: int = PURE_MIN_COUNT) -> np.ndarray:
+    """(N,) bool: every observed point between each grasp's pads (the pads shrunk by
+    ``pad_inset`` across their width, as :func:`part_contact_mask`) lies within ``tol`` of the
+    part cloud, up to ``max(min_count, max_share x the points there)`` strays (the region's
+    labelling noise); False where no point is between the pads.
+
+    :func:`part_contact_mask` asks where each finger touches the *seen* surface. On a thin
+    wall or a loop only one side of what the pads close on is seen; a finger on the unseen side
+    first meets whatever sticks out most between its pads, which on a bowl's flaring wall is
+    the lowest point under the pad, not the rim the seen side touches (development bowls:
+    every planned rim pinch that held off the rim had the wall below the rim between its pads).
+    With nothing but the part between the pads, any first contact is on the part."""
+    n = len(poses)
+    if n == 0:
+        return np.zeros(0, bool)
+    poses = np.asarray(poses, float).reshape(-1, 4, 4)
+    cloud = np.asarray(cloud, float).reshape(-1, 3)
+    g, idx, _ = _between_pads(poses, cloud, gripper, -pad_inset)
+    inside = np.bincount(g, minlength=n)
+    if not len(part_cloud):
+        return np.zeros(n, bool)
+    u, inv = np.unique(idx, return_inverse=True)
+    off_u = cKDTree(np.asarray(part_cloud, float).reshape(-1, 3)).query(cloud[u])[0] >= tol
+    off = np.bincount(g, weights=off_u[inv].astype(float), minlength=n)
+    return (inside > 0) & (off <= np.maximum(min_count, max_share * inside))
 
 
 @dataclass(frozen=True)

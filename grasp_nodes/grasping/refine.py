@@ -23,11 +23,11 @@ from __future__ import annotations
 
 import numpy as np
 
-from .cloud import cloud_collision_free, cloud_index, grasp_widths, part_contact_mask
+from .cloud import cloud_collision_free, cloud_index, grasp_widths, part_contact_mask, part_pure_mask
 
 __all__ = ["roll_variants", "checked_roll_variants", "slide_variants", "on_part_free", "bar_face_alignment",
            "section_radius", "SECTION_WINDOW", "ROUND_RADIUS", "ROLL_ANGLES",
-           "BAR_RADIUS", "BAR_ELONGATION", "SLIDE_SHIFTS"]
+           "BAR_RADIUS", "BAR_ELONGATION", "SLIDE_SHIFTS", "weight_slide_variants"]
 
 #: Roll angles (rad) about the bar's axis tried per grasp.
 ROLL_ANGLES = tuple(np.deg2rad(a) for a in (-90.0, -60.0, -30.0, 30.0, 60.0, 90.0))
@@ -213,3 +213,70 @@ def slide_variants(poses, object_cloud, part_cloud, gripper, table_z: float | No
     first = ok.argmax(1)[has]                                   # the smallest passing shift
     pick = np.flatnonzero(has) * len(S) + first
     return V[pick], W[pick], todo[has].astype(np.int64)
+
+
+WEIGHT_SLIDE_STEP = 0.005     # m, the steps of :func:`weight_slide_variants`
+WEIGHT_SLIDE_MAX = 0.08       # m, the longest slide
+WEIGHT_SLIDE_MIN = 0.01       # m, shorter slides are not worth a copy
+#: m, taken back from the furthest step that passes: the handle's root on the cloud is a few
+#: millimetres off, and the body under it is not seen (development pans 100-159: 23 of 60 held
+#: without, 28 with 10 mm; docs/kinematics_and_planning.md)
+WEIGHT_SLIDE_BACKOFF = 0.01
+#: a straight handle: its points' spread along the first principal axis at least this many times
+#: the second (grounded development handles: pans 5.7-8.8, knives 4.1-6.7, hammers 9.7-12.9,
+#: spatulas 6.7-11.3; a kettle's loop 1.9-3.9, along which a slide is meaningless)
+WEIGHT_SLIDE_ELONGATION = 4.0
+
+
+def weight_slide_variants(poses, object_cloud, part_cloud, gripper, com, table_z: float | None = None,
+                          step: float = WEIGHT_SLIDE_STEP, max_shift: float = WEIGHT_SLIDE_MAX,
+                          min_shift: float = WEIGHT_SLIDE_MIN, backoff: float = WEIGHT_SLIDE_BACKOFF,
+                          elongation: float = WEIGHT_SLIDE_ELONGATION) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """``(variants, tight openings, source)``: each grasp of ``poses`` moved along a straight
+    part's first principal axis (spread ratio >= ``elongation``) towards the weight's point
+    ``com``, in steps of ``step``, as far as every step on the way stays free of the cloud (and
+    above ``table_z``) at its tight opening, with both fingers' contacts on the part and nothing
+    but the part between the pads (:func:`grasp_nodes.grasping.cloud.part_pure_mask`: the pad's
+    edge stops short of the body where the handle meets it), no further than the COM's
+    projection on the axis, and then ``backoff`` back; one copy per grasp that moved at least
+    ``min_shift``.
+
+    A pinch on a long handle carries the weight's torque only near the COM: on development pans
+    the shipped plans sat 5-9 cm further out than the oracle's first grasp that held, and moved
+    rigidly to the oracle's place they held in 3 of 6 scenes, the oracle's moved to theirs in
+    0 of 6 (docs/kinematics_and_planning.md, "Sliding towards the weight")."""
+    P = np.asarray(poses, float).reshape(-1, 4, 4)
+    cloud = np.asarray(object_cloud, float).reshape(-1, 3)
+    part = np.asarray(part_cloud, float).reshape(-1, 3)
+    none = np.zeros((0, 4, 4)), np.zeros(0), np.zeros(0, np.int64)
+    if len(P) == 0 or len(part) < 8:
+        return none
+    c0 = part.mean(0)
+    _, sv, vt = np.linalg.svd(part - c0, full_matrices=False)
+    if len(sv) < 2 or not sv[0] >= elongation * max(sv[1], 1e-9):
+        return none
+    u = vt[0] * (1.0 if (np.asarray(com, float) - c0) @ vt[0] >= 0 else -1.0)
+    reach = (np.asarray(com, float) - P[:, :3, 3]) @ u          # how far each may go before the COM
+    steps = np.floor(np.minimum(reach, max_shift) / step + 1e-9).astype(int)
+    going = steps > 0
+    best = np.zeros(len(P), int)
+    for k in range(1, int(steps.max(initial=0)) + 1):
+        idx = np.flatnonzero(going & (steps >= k))
+        if not len(idx):
+            break
+        C = P[idx].copy()
+        C[:, :3, 3] += (k * step) * u
+        ok = cloud_collision_free(C, grasp_widths(C, cloud, gripper), cloud, gripper, table_z)
+        if ok.any():
+            ok[ok] = part_contact_mask(C[ok], cloud, part, gripper)
+        if ok.any():
+            ok[ok] = part_pure_mask(C[ok], cloud, part, gripper)
+        going[idx[~ok]] = False
+        best[idx[ok]] = k
+    best = np.maximum(best - int(round(backoff / step)), 0)
+    src = np.flatnonzero(best * step >= min_shift - 1e-12)
+    if not len(src):
+        return none
+    V = P[src].copy()
+    V[:, :3, 3] += (best[src] * step)[:, None] * u
+    return V, grasp_widths(V, cloud, gripper), src.astype(np.int64)

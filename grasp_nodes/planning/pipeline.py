@@ -56,9 +56,9 @@ from typing import Protocol, Sequence
 import numpy as np
 
 from ..cellconfig import cell_parameters
-from ..grasping.cloud import centre_on_cloud, commanded_openings, sink_on_cloud
+from ..grasping.cloud import centre_on_cloud, commanded_openings, estimate_com, sink_on_cloud
 from ..grasping.completion import revolve_complete
-from ..grasping.refine import checked_roll_variants, on_part_free, slide_variants
+from ..grasping.refine import checked_roll_variants, on_part_free, slide_variants, weight_slide_variants
 from ..gripper import GripperModel
 from ..kinematics.ik import TargetSolution
 from ..parsing.result import ParseResult, Region
@@ -109,6 +109,10 @@ class PlannerConfig:
     slide_off_part: bool = True       # single arm, with complete_body: when no candidate is free of the
                                       # cloud with both fingers' contacts on the part, add each one slid
                                       # along its pads or backed out until it is (grasping.refine)
+    slide_to_weight: bool = True      # single arm, with the weight order and complete_body: add each candidate
+                                      # slid along a straight part towards the weight's point, as far as it
+                                      # stays free, on the part and with nothing else between its pads, less
+                                      # 10 mm (grasping.refine.weight_slide_variants), before the roll gate
     table_z: float = -0.18            # table top, base z (the single-arm screen's floor)
     max_frame_age_s: float = 1.0      # ground only on a frame that arrived at most this long ago
                                       # (0 = any age); a stale or missing camera is NO_DATA
@@ -468,6 +472,12 @@ class Planner:
             if self.cfg.screen_single and len(grounded.object_points) >= 10:
                 mass = self._mass_prior(parsed.object) if self.cfg.weight_check else 0.0
                 com = self._com_prior(parsed, grounded) if mass > 0 else None
+                part = grounded.region_points[0] if self.cfg.complete_body and len(grounded.region_points[0]) else None
+                if self.cfg.slide_to_weight and mass > 0 and part is not None:
+                    w_com = estimate_com(cloud) if com is None else com
+                    cands = self._stage(res, "screen", "generate", dl, lambda: self._with_variants(
+                        arm, cands, *weight_slide_variants(cands.poses, cloud, part, self.gripper, w_com,
+                                                           self.cfg.table_z), cloud))
                 if mass > 0 and (self.cfg.roll_variants or self._short_of_weight(cands, cloud, com, mass)):
                     cands = self._stage(res, "screen", "generate", dl,
                                         lambda: self._with_rolls(arm, cands, grounded, cloud))

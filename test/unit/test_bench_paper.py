@@ -3,6 +3,7 @@ summary of trial rows (rates, stage counts, per-object tables)."""
 from __future__ import annotations
 
 import numpy as np
+import pytest
 
 from grasp_nodes.bench.paper import (DUAL_ABLATIONS, DUAL_METHODS, SINGLE_ABLATIONS, SINGLE_METHODS,
                                      fps_knn_regions, summarise)
@@ -145,3 +146,23 @@ def test_every_benchmark_method_is_a_real_planner_variant():
         PlannerConfig(**cfg).validate()
     with pytest.raises(ValueError, match="unknown method"):
         _method_planner("ours_norolgate", None, {}, None, None, 0)
+
+
+def test_single_only_refresh_keeps_a_full_runs_dual_rows_and_oracles(tmp_path):
+    """`bench paper --single-only`: the dual-arm rows and the single-arm oracles come from a
+    full run's trials file; a file that is not one is refused with the reason."""
+    import json
+    from grasp_nodes.bench.paper import DUAL, SINGLE, kept_rows, scene_seed
+    rows = [{"mode": "single", "category": c, "seed": scene_seed(c, i), "oracle": {"success": i % 2 == 0}}
+            for c in SINGLE for i in range(30)]
+    rows += [{"mode": "dual", "category": c, "seed": scene_seed(c, i), "ours": {}} for c in DUAL for i in range(30)]
+    p = tmp_path / "paper_trials.json"
+    p.write_text(json.dumps(rows))
+    dual, oracle = kept_rows(p)
+    assert len(dual) == 30 * len(DUAL) and all(r["mode"] == "dual" for r in dual)
+    assert oracle[("mug", scene_seed("mug", 2))] == {"success": True}
+    p.write_text(json.dumps(rows[:-1]))                      # a dual row short: not a full run
+    with pytest.raises(ValueError, match="not a full run"):
+        kept_rows(p)
+    with pytest.raises(ValueError, match="full run's scenes"):
+        __import__("grasp_nodes.bench.paper", fromlist=["run"]).run(quick=True, single_only=True)

@@ -529,6 +529,30 @@ def test_slid_copies_are_added_only_when_no_candidate_is_free_on_the_part(monkey
     assert Planner(cfg, st, G).plan("x").ok and calls == []
 
 
+@pytest.mark.parametrize("on", [False, True])
+def test_copies_slid_towards_the_weight_are_added_with_a_weight_prior(monkeypatch, on):
+    """slide_to_weight: the single-arm plan appends the copies of
+    grasping.refine.weight_slide_variants (the weight's point from the COM prior or the cloud)
+    to the candidates, as the other variants, before the roll gate; none without a weight prior."""
+    import grasp_nodes.planning.pipeline as pl
+    seen = []
+
+    def fake(P, cloud, part, gripper, com, table_z=None):
+        seen.append((len(P), np.asarray(com, float).shape))
+        V = P[[0]].copy()
+        V[:, 1, 3] += 0.02
+        return V, np.array([0.03]), np.array([0])
+    monkeypatch.setattr(pl, "weight_slide_variants", fake)
+    parsed = replace(single(), object="pan")
+    st = Scripted(parsed, grounded(0.0), gen=lambda a, r, s: cands(3), ik=lambda a, T: True)
+    cfg = replace(CFG, screen_single=True, slide_to_weight=on, roll_gate_ratio=0.0, reach_filter=False,
+                  sink=False, centre=False)
+    res = Planner(cfg, st, G).plan("x")
+    assert res.ok and seen == ([(3, (3,))] if on else [])
+    seen.clear()                               # no weight prior (weight_check off): no slide
+    assert Planner(replace(cfg, weight_check=False), st, G).plan("x").ok and seen == []
+
+
 def test_slid_copies_follow_their_sources_and_keep_their_scores(monkeypatch):
     import grasp_nodes.planning.pipeline as pl
     c = cands(3)
