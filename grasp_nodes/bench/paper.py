@@ -15,8 +15,8 @@ lifting and shaking the object together (``physics.mujoco_trial.DualTrialModel``
 Parse and grounding run once per trial and every method gets the same scene, parse and grounding:
 
 * ``ours``: part-guided diffusion on the grounded part (dual: the two grounded regions);
-* ``ours_noslide`` (single): without the copies slid along a straight handle towards the weight
-  (``slide_to_weight`` off: the planner of session 17).
+* ``ours_slide`` (single): with the copies slid along a straight handle towards the weight
+  (``slide_to_weight`` on; off in the shipped planner: docs/kinematics_and_planning.md).
 * ``ours_nosink`` (single): the same candidates, not sunk along their approach towards the
   middle of the part between the pads (``sink`` off, ``grasping.cloud.sink_on_cloud``);
 * ``ours_nocomplete``: the same candidates, the checks on the cloud as seen (``complete_body``
@@ -84,7 +84,7 @@ import numpy as np
 
 from .tasks import DUAL, SEED_BASE, SINGLE, paper_scene, scene_seed
 
-SINGLE_METHODS = ("ours", "ours_noslide", "ours_session14", "ours_nosink", "ours_gt", "unconstrained", "antipodal")
+SINGLE_METHODS = ("ours", "ours_slide", "ours_session14", "ours_nosink", "ours_gt", "unconstrained", "antipodal")
 DUAL_METHODS = ("ours", "ours_session14", "ours_centredualall", "ours_nocentredual", "ours_gt", "fps_knn")
 #: The earlier levers' ablations (sessions 4-7), run by `grasp-nodes bench ablations` on the
 #: same scenes and trial code (docs/paper_benchmark.md keeps their last `bench paper` figures).
@@ -394,7 +394,7 @@ ABLATION_CONFIG: dict[str, dict] = {
     "ours_face": dict(face_align_cos=0.9),       # single: pinches square to a flat bar's face first
     "ours_session13": dict(slide_off_part=False),  # single: session 13's planner (no slid copies)
     "ours_nosink": dict(sink=False),              # single: not sunk along the approach
-    "ours_noslide": dict(slide_to_weight=False),  # single: no copies slid towards the weight (session 17's)
+    "ours_slide": dict(slide_to_weight=True),     # single: with the copies slid towards the weight (session 18)
     "ours_fcfirst": dict(fc_first=True),          # single: force-closed-on-the-cloud first (sessions 2-6)
 }
 

@@ -109,10 +109,12 @@ class PlannerConfig:
     slide_off_part: bool = True       # single arm, with complete_body: when no candidate is free of the
                                       # cloud with both fingers' contacts on the part, add each one slid
                                       # along its pads or backed out until it is (grasping.refine)
-    slide_to_weight: bool = True      # single arm, with the weight order and complete_body: add each candidate
+    slide_to_weight: bool = False     # single arm, with the weight order and complete_body: add each candidate
                                       # slid along a straight part towards the weight's point, as far as it
                                       # stays free, on the part and with nothing else between its pads, less
                                       # 10 mm (grasping.refine.weight_slide_variants), before the roll gate
+                                      # (off: development pans 28 vs 20 of 60, bench paper's pans 9 vs 9 of 30,
+                                      # at 0.2-0.7 s a handle plan; bench paper's ours_slide)
     table_z: float = -0.18            # table top, base z (the single-arm screen's floor)
     max_frame_age_s: float = 1.0      # ground only on a frame that arrived at most this long ago
                                       # (0 = any age); a stale or missing camera is NO_DATA
