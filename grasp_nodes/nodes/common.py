@@ -211,9 +211,17 @@ SPIN_PERIOD_S = 0.25
 
 
 def run(node_factory: Callable[[], Node], multithreaded: bool | int = False, after_spin: Callable[[Node], int] | None = None,
-        args=None) -> int:
+        args=None, skip_destroy: bool = False) -> int:
     """Standard main(): init, build (ConfigError -> exit 2), spin until shutdown, clean up.
-    ``multithreaded``: True for a 4-thread executor, an int for that many threads."""
+    ``multithreaded``: True for a 4-thread executor, an int for that many threads.
+    ``skip_destroy``: after the executor's shutdown and the node's ``close()`` the process exits
+    with its code at once, without rclpy's destroy_node and context shutdown (its DDS
+    participant goes as a killed one does: its peers drop it within the 2 s lease,
+    config/dds/fastdds_localhost.xml). For a node with no publisher or state of its own to hand
+    over: Fast DDS has hung in destroy_node's destroy_publisher (rosout, parameter events) while
+    holding the GIL, so that no Python thread, the teardown watchdog included, could run again
+    (grasp_generator SIGKILLed by bringup, fresh-clone CI, sessions 16 and 18; the stacks in
+    docs/reliability.md)."""
     # SIGUSR1 dumps every thread's stack to stderr (the node's log): how a node that does not
     # exit at shutdown shows where it hangs (bringup's Graph.stop sends it before SIGKILL)
     faulthandler.register(signal.SIGUSR1, all_threads=True)
@@ -292,6 +300,10 @@ def run(node_factory: Callable[[], Node], multithreaded: bool | int = False, aft
             close = getattr(node, "close", None)
             if close is not None:
                 close()
+            if skip_destroy:
+                sys.stdout.flush()
+                sys.stderr.flush()
+                os._exit(code)
             if not _returns_within(node.destroy_node, DESTROY_TIMEOUT_S):
                 # rclpy's destroy_node waits in destroy_when_not_in_use while anything still
                 # holds the node's handle (fresh-clone CI, session 11: part_grounding SIGKILLed at

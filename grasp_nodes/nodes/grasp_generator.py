@@ -123,7 +123,9 @@ class GraspGenerator(Node):
 
 
 def main(args=None):
-    raise SystemExit(run(GraspGenerator, multithreaded=True, args=args))
+    # no publisher of its own and nothing to hand over: exit without rclpy's destroy_node, where
+    # Fast DDS has hung holding the GIL (nodes.common.run, skip_destroy)
+    raise SystemExit(run(GraspGenerator, multithreaded=True, args=args, skip_destroy=True))
 
 
 if __name__ == "__main__":
