@@ -404,18 +404,15 @@ def part_pure_mask(poses, cloud, part_cloud, gripper, tol: float = PURE_TOL, pad
     :func:`part_contact_mask` asks where each finger touches the *seen* surface. On a thin
     wall or a loop only one side of what the pads close on is seen; a finger on the unseen side
     first meets whatever sticks out most between its pads, which on a bowl's flaring wall is
-    the lowest point under the pad, not the rim the seen side touches (development bowls:
-    every planned rim pinch that held off the rim had the wall below the rim between its pads).
-    With nothing but the part between the pads, any first contact is on the part."""
-    n = len(poses)
-    if n == 0:
-        return np.zeros(0, bool)
+    the lowest point under the pad, not the rim the seen side touches. With nothing but the
+    part between the pads, any first contact is on the part."""
     poses = np.asarray(poses, float).reshape(-1, 4, 4)
+    n = len(poses)
+    if n == 0 or not len(part_cloud):
+        return np.zeros(n, bool)
     cloud = np.asarray(cloud, float).reshape(-1, 3)
     g, idx, _ = _between_pads(poses, cloud, gripper, -pad_inset)
     inside = np.bincount(g, minlength=n)
-    if not len(part_cloud):
-        return np.zeros(n, bool)
     u, inv = np.unique(idx, return_inverse=True)
     off_u = cKDTree(np.asarray(part_cloud, float).reshape(-1, 3)).query(cloud[u])[0] >= tol
     off = np.bincount(g, weights=off_u[inv].astype(float), minlength=n)

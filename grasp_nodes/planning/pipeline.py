@@ -483,7 +483,6 @@ class Planner:
                 if mass > 0 and (self.cfg.roll_variants or self._short_of_weight(cands, cloud, com, mass)):
                     cands = self._stage(res, "screen", "generate", dl,
                                         lambda: self._with_rolls(arm, cands, grounded, cloud))
-                part = grounded.region_points[0] if self.cfg.complete_body and len(grounded.region_points[0]) else None
                 if self.cfg.slide_off_part and part is not None and not on_part_free(
                         cands.poses, cands.widths, cloud, part, self.gripper, self.cfg.table_z).any():
                     cands = self._stage(res, "screen", "generate", dl,
