@@ -24,8 +24,10 @@ FRESH = "benchmarks/data/instructions_fresh.yaml"
 #: saw only the label space and the labelling conventions (no parser code, no other set), dealt
 #: at random into a development part (its misses may be read and worked on) and a test part
 #: (scored, its items never read while changing the parser); docs/parser.md
-INDEP = ("benchmarks/data/instructions_indep_dev.yaml", "benchmarks/data/instructions_indep_test.yaml")
-INDEP_SPLITS = ("indep_dev", "indep_test")
+#: ... and session 19's second set, all development (split "indep2_dev"), by another writer apart
+INDEP = ("benchmarks/data/instructions_indep_dev.yaml", "benchmarks/data/instructions_indep_test.yaml",
+         "benchmarks/data/instructions_indep2_dev.yaml")
+INDEP_SPLITS = ("indep_dev", "indep_test", "indep2_dev")
 
 
 def load_set(path=None) -> list[dict]:

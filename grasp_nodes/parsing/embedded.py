@@ -67,6 +67,9 @@ _ONE_WORDS = frozenset({"one", "single", "either", "a", "an"})
 #: words before "hand" that make it the noun ("your left hand", "one hand on the lid")
 _HAND_NOUN_BEFORE = frozenset({"your", "my", "his", "her", "their", "our", "one", "left", "right", "other",
                                "each", "both", "free", "a", "an", "the", "two", "either", "single", "same"})
+#: words before a relational word that make it where a hand goes ("one under the body")
+_HAND_PLACERS = frozenset({"one", "other", "hand", "hands", "arm", "arms", "gripper", "grippers", "palm",
+                           "fingers", "it", "them", "both"})
 _HAND_OBJECTS = frozenset({"me", "us", "him", "her", "them", "it", "over"})
 
 
@@ -115,6 +118,7 @@ class _Ctx:
     notes: list[str] = field(default_factory=list)
     confidence: float = 1.0
     one_instance: bool = False    # a count named one instance of a part ("by one handle")
+    avoided: set = field(default_factory=set)   # parts the user said not to hold ("not by the handle")
 
 
 class EmbeddedParser:
@@ -465,8 +469,8 @@ class EmbeddedParser:
             if w == "over" and j > 0 and _grasp_verb(t, j - 1) is not None:
                 j -= 1                            # "hand over the bottle": a particle
                 continue
-            if w in L.RELATIONAL or w in L.SUBORDINATORS:
-                return "relational", j
+            if w in L.RELATIONAL or w in L.SUBORDINATORS or w == "to":
+                return "relational", j            # ("next to the laptop", "over to the shelf")
             if w in ("and", "or", "nor"):
                 return "coord", j
             if w in _MODIFIER_SKIP or w in L.POSITION_WORDS or (j in by_end and by_end[j].colour):
@@ -531,7 +535,7 @@ class EmbeddedParser:
                 j += 1
             k = j
             while k < len(t) and k - j < 3 and k not in covered and k not in ctx.consumed \
-                    and self._is_content(t[k]):
+                    and (self._is_content(t[k]) or self._participle_modifier(t, k, covered)):
                 k += 1
             if k > j:
                 # a run that runs into an object mention is that mention's modifier
@@ -540,6 +544,12 @@ class EmbeddedParser:
                     continue
                 return j, k
         return None
+
+    def _participle_modifier(self, t: list[str], k: int, covered) -> bool:
+        """An -ing/-ed word before a content word in a noun phrase ("the cutting board")."""
+        return (len(t[k]) > 4 and t[k].endswith(("ing", "ed")) and t[k] not in self._function_words
+                and t[k] not in L.PRONOUNS and k + 1 < len(t) and k + 1 not in covered
+                and self._is_content(t[k + 1]))
 
     def _select_target(self, ctx: _Ctx, mentions: list[Mention]):
         cats = [m for m in mentions if m.is_cat]
@@ -661,6 +671,19 @@ class EmbeddedParser:
                                 "unknown object words are matched by embeddings only")
         return self._wordnet
 
+    def _no_thing(self, ctx: _Ctx, phrase: str) -> bool:
+        """No grasp verb in the instruction and WordNet knows ``phrase`` (or its last word) only
+        as something that is not a physical entity ("what's the weather like today?")."""
+        wn = self.wordnet
+        if wn is None or any(_grasp_verb(ctx.toks, i) is not None for i in range(len(ctx.toks))):
+            return False
+        words = phrase.lower().split()
+        for q in dict.fromkeys([" ".join(words), words[-1] if words else ""]):
+            ss = wn.senses(q)
+            if ss:
+                return not any(any("physical_entity" in h for _, h in x.hypernyms) for x in ss)
+        return False
+
     def _artefact_senses(self, phrase: str):
         """WordNet artefact senses of ``phrase`` (or of its last word), most frequent first."""
         wn = self.wordnet
@@ -701,6 +724,9 @@ class EmbeddedParser:
                 name = self._table[(c.corrected,)]["cats"][0]
                 ctx.notes.append(f"corrected '{c.original}'->'{c.corrected}'")
                 return name, phrase, Mention(slot[0], slot[1], phrase, (name,)), 0.8
+        if self._no_thing(ctx, phrase):
+            return failure(Status.INVALID_REQUEST, f"instruction names no object to grasp ('{phrase}' "
+                           "is no physical thing in WordNet, and no grasp verb asks for it)", object_phrase=phrase)
         allowed = self._categories_with_named_parts(ctx, slot)
         senses = self._artefact_senses(phrase)
         hit = self._wordnet_category(senses, allowed)
@@ -806,6 +832,7 @@ class EmbeddedParser:
     def _parts(self, ctx: _Ctx, mentions: list[Mention], cat: Category, target: Mention):
         t = ctx.toks
         found: list[tuple[str, bool]] = []        # (part, grasp it twice)
+        part_at = frozenset(j for m in mentions if m.is_part and not m.is_cat for j in range(m.start, m.end))
         last_end = None                           # where the last part asked for ended
         for pm in mentions:
             if not pm.is_part or (pm is target) or (pm.start >= target.start and pm.end <= target.end):
@@ -819,9 +846,15 @@ class EmbeddedParser:
                     and not self._after_part_prep(t, pm.start):
                 ctx.notes.append(f"'{pm.surface}' is mentioned, not asked for")
                 continue                          # "the pan handle is greasy, so pick the pan up ..."
+            if self._negated_or_avoided(t, pm.start, part_at):
+                ctx.avoided.update(pm.parts)
+                ctx.notes.append(f"'{pm.surface}' is not to be held")
+                continue                          # "not by the handle", "stay away from the spout"
             if self._governed_by_other_verb(t, pm.start):
                 ctx.notes.append(f"'{pm.surface}' is mentioned, not asked for")
                 continue                          # "... and keep clear of the blade"
+            if self._after_location_word(t, pm.start):
+                continue                          # "from under the monitor": a place, not a part
             if last_end is not None and self._in_another_clause(t, last_end, pm.start):
                 ctx.notes.append(f"'{pm.surface}' is mentioned, not asked for")
                 continue
@@ -829,6 +862,7 @@ class EmbeddedParser:
             while j >= 0 and t[j] in L.DETERMINERS:
                 j -= 1
             if j >= 0 and (t[j] in L.NEGATORS or t[j] in ("dont", "cant")):
+                ctx.avoided.update(pm.parts)
                 continue                          # "by the hilt, not the blade"
             owner = self._owner(ctx, pm, mentions, target)
             if owner is not None and owner is not target and owner.cats[:1] != target.cats[:1]:
@@ -858,7 +892,7 @@ class EmbeddedParser:
                 names = [part]
             before = t[max(0, pm.start - 2):pm.start]
             twice = (pm.plural or "both" in before or "two" in before) and names[0] in cat.repeated
-            if names[0] in cat.repeated and not twice and self._one_instance(t, pm.start):
+            if names[0] in cat.repeated and not twice and self._one_instance(t, pm.start, target):
                 ctx.one_instance = True
                 ctx.notes.append(f"one {names[0]} asked for")
             found.append((names[0], twice))
@@ -907,6 +941,9 @@ class EmbeddedParser:
             return False
         if between[cut[-1]] in _CLAUSE_STARTERS:
             return True
+        if between[cut[-1] + 1:cut[-1] + 3] in (["the", "other"], ["the", "second"]) or \
+                between[cut[-1] + 1:cut[-1] + 2] == ["other"]:
+            return False                          # "one on the handle, the other holding the lid"
         end = next((k for k in range(start, len(t)) if t[k] in L.CLAUSE_PUNCT or t[k] in _CLAUSE_STARTERS
                     or t[k] in _BOUNDARY_WORDS), len(t))
         segment = between[cut[-1] + 1:] + t[start:end]
@@ -939,10 +976,60 @@ class EmbeddedParser:
         return False
 
     @staticmethod
-    def _one_instance(t: list[str], start: int) -> bool:
-        """A count of one before a part: "one/a single/either handle", "one of its handles"."""
+    def _negated_or_avoided(t: list[str], start: int, parts_at=frozenset()) -> bool:
+        """The part mention at ``start`` is one the user said not to hold: a negation before it,
+        over determiners, material words, a part preposition and one grasp verb ("not by the
+        handle", "don't grab the metal shaft", "never at the rim"), or an avoidance ("stay / keep
+        away from the spout", "steer clear of the blade", "avoid the lid"); within its clause,
+        and a coordinated part shares it ("away from the spout and the lid")."""
         j = start - 1
-        while j >= 0 and t[j] in ("the", "its", "their", "his", "her", "of"):
+        verb, mods = False, 0
+        while j >= 0 and t[j] not in L.CLAUSE_PUNCT:
+            w = t[j]
+            if w in L.DETERMINERS or w in L.FILLER_ADJ or w in ("both", "two", "of", "and", "or", "nor") \
+                    or j in parts_at:
+                j -= 1
+                continue
+            if not verb and mods < 2 and w.isalpha() and w not in L.NEGATORS and w not in L.POLITE \
+                    and w not in L.RELATIONAL and w not in ("away", "clear", "dont", "cant", "wont") \
+                    and L.verb_lemma(w, L.GRASP_VERBS | L.OTHER_VERBS) is None:
+                mods += 1                         # "don't grab the sharp blade"
+                j -= 1
+                continue
+            if w in L.NEGATORS or w in ("dont", "cant", "wont"):
+                return True
+            if w in ("away", "clear") or (w == "from" and j >= 1 and t[j - 1] in ("away", "clear")):
+                return True
+            if w in L.PART_PREPS and not verb:
+                j -= 1
+                continue
+            if _grasp_verb(t, j) is not None and not verb:
+                verb = True
+                j -= 1
+                continue
+            if verb and w in ("to", "do", "please"):
+                j -= 1
+                continue
+            return False
+        return False
+
+    @staticmethod
+    def _after_location_word(t: list[str], start: int) -> bool:
+        """A relational word that is no part preposition stands before the mention at ``start``
+        (over determiners): "from under the monitor", "behind the lid" name a place."""
+        j = start - 1
+        while j >= 0 and t[j] in L.DETERMINERS:
+            j -= 1
+        return (j >= 0 and t[j] in L.RELATIONAL and t[j] not in L.PART_PREPS and t[j] not in ("of", "in")
+                and not (j >= 1 and t[j - 1] in _HAND_PLACERS))   # "one under the body": a hand's place
+
+    @staticmethod
+    def _one_instance(t: list[str], start: int, target=None) -> bool:
+        """A count of one before a part: "one/a single/either handle", "one of its handles",
+        "one of the pot's handles" (over the target's own words)."""
+        j = start - 1
+        while j >= 0 and (t[j] in ("the", "its", "their", "his", "her", "of")
+                          or (target is not None and target.start <= j < target.end)):
             if t[j] == "of":                      # "one of (its) handles"
                 return j >= 1 and t[j - 1] in ("one", "either")
             j -= 1
@@ -972,8 +1059,9 @@ class EmbeddedParser:
                     j += 1
                 if j > i + 1 or (j < len(t) and t[j] not in covered):
                     starts.append(j)
-        if target.end < len(t) and not (len(t[target.end]) > 4 and t[target.end].endswith(("ing", "ed"))
-                                        and t[target.end] not in self._part_words_all):
+        if target.end < len(t) and self._is_content(t[target.end]) and t[target.end] not in L.POLITE \
+                and not (len(t[target.end]) > 4 and t[target.end].endswith(("ing", "ed"))
+                         and t[target.end] not in self._part_words_all):
             starts.append(target.end)                       # "the mug handhold", not "the knife lying ..."
         colour_at = {m.start for m in mentions if m.colour}
         for s in starts:
@@ -1054,8 +1142,13 @@ class EmbeddedParser:
                   parts: tuple[str, ...], arm: str | None, mode_cue: str | None) -> ParseResult:
         named = bool(parts)
         if not parts and cat.default_part is not None:
-            parts = (cat.default_part,)
-            ctx.notes.append(f"no part named; default {cat.default_part}")
+            part = cat.default_part
+            if part in ctx.avoided:              # "the mug, but not by the handle": what is left
+                rest = [p for p in cat.parts if p not in ctx.avoided]
+                part = "body" if "body" in rest else (rest[0] if len(rest) == 1 else None)
+            if part is not None:
+                parts = (part,)
+                ctx.notes.append(f"no part named; {'default ' if part == cat.default_part else ''}{part}")
         if mode_cue is not None:
             mode = mode_cue
         elif named and len(parts) == 2:

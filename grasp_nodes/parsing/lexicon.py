@@ -13,7 +13,7 @@ grip handle pickup hoist elevate nab secure transport clasp catch pass give hand
 OTHER_VERBS = frozenset("""
 put place set drop release leave push pull slide open close fill pour wash clean stir cut look
 see find touch avoid ignore skip keep stack wait go turn watch move shift lower empty rinse
-dry check inspect finish finished done""".split())
+dry check inspect finish finished done use""".split())
 SUBORDINATORS = frozenset("after before once when while until having whilst".split())
 # a mention right after one of these is a reference object, not the target
 RELATIONAL = frozenset("""
@@ -31,6 +31,7 @@ POLITE = frozenset("""
 please could would can will you kindly robot hey hi hello ok okay now then just go ahead
 i id i'd like want need you'd mind be so good enough let's lets us me for to and or but also
 thanks thank there here do try is are was be being been yourself carefully gently slowly
+pls plz thx asap
 quickly softly firmly up down out off away again really very too much all of if as so
 that which who what where when how while once first second next finally lastly am should
 must shall may might up""".split())
@@ -85,6 +86,7 @@ def normalise_text(text: str) -> str:
     t = unicodedata.normalize("NFKD", text).lower()
     t = "".join(c for c in t if not unicodedata.combining(c))     # fold accents: cafe
     t = t.replace("\u2019", "'").replace("\u2018", "'").replace("`", "'")
+    t = re.sub(r"\s+[-\u2013\u2014]+\s+|[\u2013\u2014]", " , ", t)   # a dash between words: a pause
     t = re.sub(r"[-_/]+", " ", t)
     return t
 

@@ -440,6 +440,25 @@ def test_evaluation_set_is_consistent():
     ("hold the kettle with two hands: the handle in one and the spout in the other", "kettle",
      ("handle", "spout"), "dual"),
     ("hold the kettle by the handle; the spout is hot", "kettle", ("handle",), "single"),
+    # session 19: a part the user says not to hold is not asked for; when it is the default
+    # part, the body (or the one part left) is
+    ("take my coffee cup, but not by its handle", "mug", ("body",), "single"),
+    ("lift the flask, not at the cap please", "bottle", ("body",), "single"),
+    ("pick up the knife and don't grab the sharp blade", "knife", ("handle",), "single"),
+    ("get the teapot but keep away from the lid and the spout", "kettle", ("handle",), "single"),
+    ("carry the platter from below, never by the handles", "tray", ("base",), "dual"),
+    # ... a count of one over the target's own words
+    ("lift just one of the stockpot's handles", "pot", ("handle",), "single"),
+    # ... a dash between words is a pause; "the other ..." goes on with the list
+    ("hold the kettle with both hands \u2013 one on the spout, the other gripping the handle", "kettle",
+     ("spout", "handle"), "dual"),
+    ("carry the frying pan two-handed - one hand on the handle, one under the body", "pan",
+     ("handle", "body"), "dual"),
+    # ... a verb or a courtesy word right after the object noun is no part
+    ("saucepan - pick it up", "pan", ("handle",), "single"),
+    ("mug plz", "mug", ("handle",), "single"),
+    # ... a part word after a place word names a place
+    ("fetch the keyboard from beneath the screen", "keyboard", ("base",), "dual"),
 ])
 def test_parts_in_context(lex, text, obj, parts, mode):
     r = lex.parse(text)
@@ -458,6 +477,32 @@ def test_hand_as_a_grasp_verb(lex, text, obj):
     r = lex.parse(text)
     assert r.ok and r.object == obj, r.message
     assert r.arm == ("right" if "right hand" in text else None)
+
+
+@pytest.mark.parametrize("text,obj", [
+    ("move the bowl next to the kettle onto the tray", "bowl"),       # "next to", "onto": references
+    ("shift the spatula close to the pan over to the left", "spatula"),
+])
+def test_to_introduces_a_reference(lex, text, obj):
+    r = lex.parse(text)
+    assert r.ok and r.object == obj, r.message
+
+
+def test_use_names_the_hands_not_the_object(lex):
+    r = lex.parse("use both grippers on the stockpot, one per handle")
+    assert r.ok and (r.object, r.mode) == ("pot", "dual"), r.message
+
+
+def test_a_participle_before_an_unknown_noun_is_part_of_its_name(minilm):
+    r = minilm.parse("pick up the folding chair")
+    assert r.status == Status.UNKNOWN_OBJECT and "chair" in r.message, r.message
+
+
+def test_no_grasp_verb_and_no_physical_thing_is_invalid(minilm):
+    r = minilm.parse("how is the traffic this morning?")
+    assert r.status == Status.INVALID_REQUEST and "physical" in r.message, r.message
+    r = minilm.parse("grab the stapler")                  # a thing, with a grasp verb: unknown
+    assert r.status == Status.UNKNOWN_OBJECT
 
 
 def test_a_participle_after_the_object_is_no_part(lex):
