@@ -15,8 +15,10 @@ lifting and shaking the object together (``physics.mujoco_trial.DualTrialModel``
 Parse and grounding run once per trial and every method gets the same scene, parse and grounding:
 
 * ``ours``: part-guided diffusion on the grounded part (dual: the two grounded regions);
-* ``ours_slide`` (single): with the copies slid along a straight handle towards the weight
-  (``slide_to_weight`` on; off in the shipped planner: docs/kinematics_and_planning.md).
+* ``ours_noend`` (single): without the second generation on a straight part's end nearest the
+  weight (``weight_end`` off: the planner of sessions 1-18);
+* ``ours_slide`` (single, ``bench ablations``): with the copies slid along a straight handle
+  towards the weight (``slide_to_weight`` on; off in the shipped planner: docs/kinematics_and_planning.md).
 * ``ours_nosink`` (single): the same candidates, not sunk along their approach towards the
   middle of the part between the pads (``sink`` off, ``grasping.cloud.sink_on_cloud``);
 * ``ours_nocomplete``: the same candidates, the checks on the cloud as seen (``complete_body``
@@ -84,13 +86,13 @@ import numpy as np
 
 from .tasks import DUAL, SEED_BASE, SINGLE, paper_scene, scene_seed
 
-SINGLE_METHODS = ("ours", "ours_slide", "ours_session14", "ours_nosink", "ours_gt", "unconstrained", "antipodal")
+SINGLE_METHODS = ("ours", "ours_noend", "ours_session14", "ours_nosink", "ours_gt", "unconstrained", "antipodal")
 DUAL_METHODS = ("ours", "ours_session14", "ours_centredualall", "ours_nocentredual", "ours_gt", "fps_knn")
 #: The earlier levers' ablations (sessions 4-7), run by `grasp-nodes bench ablations` on the
 #: same scenes and trial code (docs/paper_benchmark.md keeps their last `bench paper` figures).
 SINGLE_ABLATIONS = ("ours_noscreen", "ours_noweight", "ours_lpweight", "ours_footcom", "ours_fcfirst",
                     "ours_tight", "ours_noreach", "ours_nocentre", "ours_nocomplete", "ours_roll",
-                    "ours_norollgate", "ours_face", "ours_session13")
+                    "ours_norollgate", "ours_face", "ours_session13", "ours_slide")
 DUAL_ABLATIONS = ("ours_noweight", "ours_tight", "ours_noreach", "ours_nopairretry", "ours_nocomplete")
 #: External baselines (grasp_nodes.baselines), run where `make baselines` installed them.
 BASELINES = ("cgn", "gpg")
@@ -395,6 +397,9 @@ ABLATION_CONFIG: dict[str, dict] = {
     "ours_session13": dict(slide_off_part=False),  # single: session 13's planner (no slid copies)
     "ours_nosink": dict(sink=False),              # single: not sunk along the approach
     "ours_slide": dict(slide_to_weight=True),     # single: with the copies slid towards the weight (session 18)
+    "ours_noend": dict(weight_end=False),         # single: no second generation on a straight part's
+                                                  # end nearest the weight (sessions 1-18)
+    "ours_loops": dict(complete_loops=True),      # checks on the loop handles' completed tube (session 19)
     "ours_fcfirst": dict(fc_first=True),          # single: force-closed-on-the-cloud first (sessions 2-6)
 }
 

@@ -228,6 +228,18 @@ WEIGHT_SLIDE_BACKOFF = 0.01
 WEIGHT_SLIDE_ELONGATION = 4.0
 
 
+def _straight_axis_towards(part: np.ndarray, com, elongation: float):
+    """``(centroid, unit axis)`` of a straight part (spread ratio of its first two principal
+    axes >= ``elongation``; at least 8 points), the axis pointing towards ``com``; else None."""
+    if len(part) < 8:
+        return None
+    c0 = part.mean(0)
+    _, sv, vt = np.linalg.svd(part - c0, full_matrices=False)
+    if len(sv) < 2 or not sv[0] >= elongation * max(sv[1], 1e-9):
+        return None
+    return c0, vt[0] * (1.0 if (np.asarray(com, float) - c0) @ vt[0] >= 0 else -1.0)
+
+
 def weight_slide_variants(poses, object_cloud, part_cloud, gripper, com, table_z: float | None = None,
                           step: float = WEIGHT_SLIDE_STEP, max_shift: float = WEIGHT_SLIDE_MAX,
                           min_shift: float = WEIGHT_SLIDE_MIN, backoff: float = WEIGHT_SLIDE_BACKOFF,
@@ -249,13 +261,10 @@ def weight_slide_variants(poses, object_cloud, part_cloud, gripper, com, table_z
     cloud = np.asarray(object_cloud, float).reshape(-1, 3)
     part = np.asarray(part_cloud, float).reshape(-1, 3)
     none = np.zeros((0, 4, 4)), np.zeros(0), np.zeros(0, np.int64)
-    if len(P) == 0 or len(part) < 8:
+    axis = _straight_axis_towards(part, com, elongation) if len(P) else None
+    if axis is None:
         return none
-    c0 = part.mean(0)
-    _, sv, vt = np.linalg.svd(part - c0, full_matrices=False)
-    if len(sv) < 2 or not sv[0] >= elongation * max(sv[1], 1e-9):
-        return none
-    u = vt[0] * (1.0 if (np.asarray(com, float) - c0) @ vt[0] >= 0 else -1.0)
+    _, u = axis
     reach = (np.asarray(com, float) - P[:, :3, 3]) @ u          # how far each may go before the COM
     steps = np.floor(np.minimum(reach, max_shift) / step + 1e-9).astype(int)
     going = steps > 0
@@ -280,3 +289,31 @@ def weight_slide_variants(poses, object_cloud, part_cloud, gripper, com, table_z
     V = P[src].copy()
     V[:, :3, 3] += (best[src] * step)[:, None] * u
     return V, grasp_widths(V, cloud, gripper), src.astype(np.int64)
+
+
+#: The share of a straight part's length, nearest the weight, that :func:`weight_end_region` keeps.
+WEIGHT_END_SHARE = 0.4
+#: ... and the fewest points it keeps (fewer: no region).
+WEIGHT_END_MIN_POINTS = 30
+
+
+def weight_end_region(part_cloud, com, share: float = WEIGHT_END_SHARE,
+                      elongation: float = WEIGHT_SLIDE_ELONGATION,
+                      min_points: int = WEIGHT_END_MIN_POINTS) -> np.ndarray | None:
+    """The points of a straight part (spread ratio of its first two principal axes >=
+    ``elongation``) within ``share`` of its length from the end nearest the weight's point
+    ``com``, for the generator to sample a second set of grasps on; None for a part that is not
+    straight, or when fewer than ``min_points`` remain.
+
+    A pinch on a long handle carries the weight's torque only near the weight: on development
+    pans the oracle's first grasps that held sat 17-39 mm from the handle's root, the planner's
+    70-124 mm (its generator spreads the grasps over the whole handle), and copies slid there
+    ended off the handle or on the rim (docs/kinematics_and_planning.md)."""
+    part = np.asarray(part_cloud, float).reshape(-1, 3)
+    axis = _straight_axis_towards(part, com, elongation) if len(part) >= min_points else None
+    if axis is None:
+        return None
+    c0, u = axis
+    s = (part - c0) @ u
+    keep = s >= s.max() - share * (s.max() - s.min())
+    return part[keep] if keep.sum() >= min_points else None

@@ -57,8 +57,9 @@ import numpy as np
 
 from ..cellconfig import cell_parameters
 from ..grasping.cloud import centre_on_cloud, commanded_openings, estimate_com, sink_on_cloud
-from ..grasping.completion import revolve_complete
-from ..grasping.refine import checked_roll_variants, on_part_free, slide_variants, weight_slide_variants
+from ..grasping.completion import complete_loop, revolve_complete
+from ..grasping.refine import (checked_roll_variants, on_part_free, slide_variants, weight_end_region,
+                              weight_slide_variants)
 from ..gripper import GripperModel
 from ..kinematics.ik import TargetSolution
 from ..parsing.result import ParseResult, Region
@@ -115,6 +116,16 @@ class PlannerConfig:
                                       # 10 mm (grasping.refine.weight_slide_variants), before the roll gate
                                       # (off: development pans 28 vs 20 of 60, bench paper's pans 9 vs 9 of 30,
                                       # at 0.2-0.7 s a handle plan; bench paper's ours_slide)
+    weight_end: bool = True           # single arm, with the weight order: a straight part's end nearest the
+                                      # weight (grasping.refine.weight_end_region) gets a second generation,
+                                      # its candidates added to the first's before the screen (development
+                                      # scenes: pan 24 vs 20 of 60, knife 15 vs 13 of 15; bench paper's
+                                      # ours_noend is the planner without it)
+    complete_loops: bool = False      # with complete_body: a requested region that fits a circular loop (a
+                                      # mug's, kettle's or pot's handle) gets its tube's unseen half and turn
+                                      # added to the check cloud (grasping.completion.complete_loop); off:
+                                      # development kettles CFR 9 vs 6 of 30 but GSR 10 vs 18 (the pinches
+                                      # into the loop that hold are the ones it refuses), mugs and pots equal
     table_z: float = -0.18            # table top, base z (the single-arm screen's floor)
     max_frame_age_s: float = 1.0      # ground only on a frame that arrived at most this long ago
                                       # (0 = any age); a stale or missing camera is NO_DATA
@@ -475,6 +486,9 @@ class Planner:
                 mass = self._mass_prior(parsed.object) if self.cfg.weight_check else 0.0
                 com = self._com_prior(parsed, grounded) if mass > 0 else None
                 part = grounded.region_points[0] if self.cfg.complete_body and len(grounded.region_points[0]) else None
+                if self.cfg.weight_end and mass > 0 and len(grounded.region_points[0]):
+                    cands = self._with_weight_end(res, dl, arm, cands, grounded, cloud,
+                                                  estimate_com(cloud) if com is None else com)
                 if self.cfg.slide_to_weight and mass > 0 and part is not None:
                     w_com = estimate_com(cloud) if com is None else com
                     cands = self._stage(res, "screen", "generate", dl, lambda: self._with_variants(
@@ -511,7 +525,11 @@ class Planner:
             return grounded.object_points
         regions = [r for r in grounded.region_points if len(r)]
         part = np.concatenate(regions) if regions else None
-        return revolve_complete(grounded.object_points, part)[0].astype(np.float32)
+        cloud = revolve_complete(grounded.object_points, part)[0]
+        if self.cfg.complete_loops and regions:
+            cloud = np.concatenate([cloud] + [complete_loop(r, grounded.object_points, self.cfg.table_z,
+                                                            grounded.viewpoint)[0] for r in regions])
+        return cloud.astype(np.float32)
 
     def _short_of_weight(self, cands: ArmCandidates, cloud, com, mass_kg: float) -> bool:
         """Whether every candidate's predicted load ratio (the weight ``mass_kg`` at ``com``,
@@ -537,6 +555,23 @@ class Planner:
         (:func:`grasp_nodes.grasping.refine.slide_variants`), as :meth:`_with_variants`."""
         V, W, src = slide_variants(cands.poses, cloud, part, self.gripper, self.cfg.table_z)
         return self._with_variants(arm, cands, V, W, src, cloud)
+
+    def _with_weight_end(self, res, dl, arm: str, cands: ArmCandidates, grounded: Grounded, cloud, com) -> ArmCandidates:
+        """``cands`` followed by the candidates generated (as the first ones, another seed) on the
+        end of the requested straight part nearest the weight ``com``; ``cands`` alone where the
+        part is not straight or that generation returns nothing."""
+        sub = weight_end_region(grounded.region_points[0], com)
+        if sub is None:
+            return cands
+        g2 = replace(grounded, region_points=(sub.astype(np.float32),) + tuple(grounded.region_points[1:]))
+        try:
+            extra = self._generate(res, dl, g2, [(arm, 0)], seed_offset=1000, cloud=cloud, sink=self.cfg.sink,
+                                   centre=self.cfg.centre, centre_part=self.cfg.centre_part)[arm]
+        except _StageError as e:
+            if e.err.status in (Status.NO_GRASP, Status.NO_IK):
+                return cands
+            raise
+        return ArmCandidates.concat([cands, extra]) if len(extra) else cands
 
     def _with_variants(self, arm: str, cands: ArmCandidates, V, W, src, cloud) -> ArmCandidates:
         """``cands`` followed by the variants ``V`` (tight openings ``W``) of the candidates

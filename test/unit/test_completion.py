@@ -77,3 +77,63 @@ def test_screen_puts_collision_free_grasps_off_the_part_after_those_on_it(grippe
     Q = grasp(0.1 + 0.012)[None]                             # a finger inside the part post
     order = screen_order(np.r_[Q, P], [0.02, 0.02, 0.02], cloud, gripper, table_z=-0.01, part_cloud=part)
     assert list(order) == [2, 1, 0]
+
+
+# --- loops ---------------------------------------------------------------------------------
+def seen_loop(R=0.05, rt=0.01, span=(-120.0, 120.0), centre=(0.6, 0.0, 0.1), n=2500, noise=0.0004, seed=5):
+    """A handle loop (a tube along a circle in the vertical xz plane) and the half of its tube a
+    camera at -y sees; returns (seen points, a function giving the true surface's distance)."""
+    rng = np.random.default_rng(seed)
+    t = np.radians(rng.uniform(*span, n))
+    phi = rng.uniform(0, np.pi, n)                 # the tube's near half: its -y side
+    c = np.asarray(centre)
+    radial = np.c_[np.cos(t), np.zeros(n), np.sin(t)]
+    normal = np.array([0.0, -1.0, 0.0])
+    p = c + R * radial + rt * (np.cos(phi)[:, None] * radial + np.sin(phi)[:, None] * normal)
+
+    def dist(q):
+        d = q - c
+        rho = np.hypot(d[:, 0], d[:, 2])
+        return np.abs(np.hypot(rho - R, d[:, 1]) - rt)
+    return p + rng.normal(0, noise, p.shape), dist
+
+
+def test_a_seen_loop_is_fitted_and_its_back_half_completed():
+    from grasp_nodes.grasping.completion import complete_loop, fit_loop
+    part, dist = seen_loop()
+    fit = fit_loop(part)
+    assert fit.ok, fit.why
+    assert abs(fit.radius - 0.05) < 4e-3 and 0.005 < fit.tube <= 0.012
+    assert abs(abs(fit.normal[1]) - 1.0) < 0.05             # the loop's plane is the xz plane
+    add, _ = complete_loop(part, viewpoint=(0.6, -1.0, 0.3))
+    assert len(add) > 200
+    assert np.median(dist(add)) < 4e-3                      # on (or just inside) the true tube
+    assert (add[:, 1] > 0.004).mean() > 0.3                 # the far half the camera missed
+
+
+def test_straight_bars_discs_and_slivers_are_no_loops():
+    from grasp_nodes.grasping.completion import complete_loop, fit_loop
+    rng = np.random.default_rng(6)
+    bar = np.c_[rng.uniform(0.5, 0.7, 800), rng.normal(0, 0.004, 800), rng.normal(0.1, 0.004, 800)]
+    assert not fit_loop(bar).ok
+    a, r = rng.uniform(0, 2 * np.pi, 800), 0.02 * np.sqrt(rng.uniform(0, 1, 800))   # a cap seen from above
+    disc = np.c_[0.6 + r * np.cos(a), r * np.sin(a), np.full(800, 0.1)]
+    assert not fit_loop(disc).ok
+    sliver, _ = seen_loop(span=(-20.0, 20.0))               # 40 degrees: too little, or a bar
+    fit = fit_loop(sliver)
+    assert not fit.ok
+    assert len(complete_loop(sliver)[0]) == 0
+    assert not fit_loop(bar[:20]).ok and "few" in fit_loop(bar[:20]).why
+
+
+def test_the_completed_loop_stops_at_the_body_and_the_table():
+    from grasp_nodes.grasping.completion import complete_loop
+    # a mug-like body: the seen half of a cylinder of radius 0.04 about (0.6, 0.1), the loop on
+    # its -x side in the vertical plane y = 0.1, its ends inside the wall
+    body = seen_cylinder(centre=(0.6, 0.1), radius=0.04, height=0.12, arc=np.deg2rad(200))
+    part, _ = seen_loop(R=0.03, rt=0.006, span=(95.0, 265.0), centre=(0.6 - 0.04, 0.1, 0.06))
+    add, fit = complete_loop(part, np.r_[body, part], table_z=0.0, viewpoint=(0.0, -0.5, 0.4))
+    assert fit.ok and len(add)
+    r_axis = np.linalg.norm(add[:, :2] - [0.6, 0.1], axis=1)
+    assert (r_axis > 0.04).all()                            # nothing inside the body
+    assert (add[:, 2] > 0.0).all()

@@ -553,6 +553,35 @@ def test_copies_slid_towards_the_weight_are_added_with_a_weight_prior(monkeypatc
     assert Planner(replace(cfg, weight_check=False), st, G).plan("x").ok and seen == []
 
 
+@pytest.mark.parametrize("on", [False, True])
+def test_a_second_generation_on_the_weight_end(on):
+    """weight_end: with a weight prior, the single-arm plan generates again (another seed) on the
+    requested straight part's end nearest the weight and appends those candidates; a part that
+    is not straight gets no second generation."""
+    rng = np.random.default_rng(1)
+    obj = (rng.normal(0, 0.03, (300, 3)) + [0.6, 0.0, 0.0]).astype(np.float32)
+    bar = np.c_[np.linspace(0.62, 0.80, 120), rng.normal(0, 0.004, 120), rng.normal(0, 0.004, 120)].astype(np.float32)
+    regions = []
+
+    class Seen(Scripted):
+        def generate(self, arm, grounded, region, seed, n, k, dl):
+            regions.append((seed, np.asarray(grounded.region_points[region]).copy()))
+            return super().generate(arm, grounded, region, seed, n, k, dl)
+    parsed = replace(single(), object="pan")
+    st = Seen(parsed, Grounded(np.r_[obj, bar], (bar,)), gen=lambda a, r, s: cands(3), ik=lambda a, T: True)
+    cfg = replace(CFG, screen_single=True, weight_end=on, roll_gate_ratio=0.0, reach_filter=False,
+                  sink=False, centre=False, part_com=False, slide_off_part=False)
+    res = Planner(cfg, st, G).plan("x")
+    assert res.ok and len(regions) == (2 if on else 1)
+    if on:
+        (s0, r0), (s1, r1) = regions
+        assert s1 != s0 and len(r1) < 0.6 * len(r0)
+        assert r1[:, 0].max() < 0.62 + 0.45 * 0.18                # the end nearest the body at x = 0.6
+    regions.clear()
+    st.grounded = Grounded(obj, (obj[:60],))                   # a blob: not straight, one generation
+    assert Planner(cfg, st, G).plan("x").ok and len(regions) == 1
+
+
 def test_slid_copies_follow_their_sources_and_keep_their_scores(monkeypatch):
     import grasp_nodes.planning.pipeline as pl
     c = cands(3)

@@ -83,3 +83,17 @@ def test_no_copy_where_a_slide_does_not_serve():
     patch = np.c_[rng.uniform(0.0, 0.06, 2000), rng.uniform(-0.02, 0.02, 2000), np.zeros(2000)]
     assert len(weight_slide_variants(P, patch, patch, G, np.array([-0.1, 0, 0]))[2]) == 0
     assert len(weight_slide_variants(np.zeros((0, 4, 4)), cloud, part, G, np.zeros(3))[2]) == 0
+
+
+def test_the_weight_end_of_a_straight_part():
+    from grasp_nodes.grasping.refine import WEIGHT_END_SHARE, weight_end_region
+    part = _handle()
+    sub = weight_end_region(part, com=(-0.12, 0.0, 0.0))      # the weight beyond the root (x = 0)
+    assert sub is not None and len(sub) > 0.3 * len(part)
+    assert sub[:, 0].max() <= WEIGHT_END_SHARE * 0.15 + 2e-3 and sub[:, 0].min() < 2e-3
+    far = weight_end_region(part, com=(0.4, 0.0, 0.0))       # the weight past the free end
+    assert far is not None and far[:, 0].min() >= 0.15 * (1 - WEIGHT_END_SHARE) - 2e-3
+    rng = np.random.default_rng(3)                             # a square patch: not straight
+    assert weight_end_region(np.c_[rng.uniform(0, 0.1, 500), rng.uniform(0, 0.1, 500), np.zeros(500)],
+                             com=(0.0, 0.0, 0.0)) is None
+    assert weight_end_region(part[:20], com=(-0.12, 0.0, 0.0)) is None   # too few points
