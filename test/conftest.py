@@ -19,6 +19,20 @@ os.environ["FASTRTPS_DEFAULT_PROFILES_FILE"] = str(ROOT / "config" / "dds" / "fa
 from rosharness import ros_domain_ids  # noqa: E402
 
 
+def pytest_sessionstart(session):
+    """Remove the shared-memory segments and ports Fast DDS left behind for processes that are
+    gone (a node killed at teardown, the generator's exit without destroy_node:
+    docs/reliability.md) before any graph starts: Fast DDS's own `fastdds shm clean`, which
+    leaves every segment a live process holds."""
+    import subprocess
+    tool = Path(sys.executable).with_name("fastdds")
+    if tool.exists() and Path("/dev/shm").is_dir():
+        try:
+            subprocess.run([str(tool), "shm", "clean"], capture_output=True, timeout=120)
+        except (OSError, subprocess.SubprocessError):
+            pass
+
+
 @pytest.fixture
 def domain_id() -> int:
     """A ROS_DOMAIN_ID unique to this test (and to this pytest process)."""
