@@ -299,7 +299,7 @@ WEIGHT_END_MIN_POINTS = 30
 
 def weight_end_region(part_cloud, com, share: float = WEIGHT_END_SHARE,
                       elongation: float = WEIGHT_SLIDE_ELONGATION,
-                      min_points: int = WEIGHT_END_MIN_POINTS) -> np.ndarray | None:
+                      min_points: int = WEIGHT_END_MIN_POINTS, curved: bool = False) -> np.ndarray | None:
     """The points of a straight part (spread ratio of its first two principal axes >=
     ``elongation``) within ``share`` of its length from the end nearest the weight's point
     ``com``, for the generator to sample a second set of grasps on; None for a part that is not
@@ -312,7 +312,13 @@ def weight_end_region(part_cloud, com, share: float = WEIGHT_END_SHARE,
     part = np.asarray(part_cloud, float).reshape(-1, 3)
     axis = _straight_axis_towards(part, com, elongation) if len(part) >= min_points else None
     if axis is None:
-        return None
+        if not curved or len(part) < min_points:
+            return None
+        # ``curved``: any other part (a kettle's loop), by its points' horizontal distance from
+        # the weight's vertical line, the nearest ``share`` of that range
+        d = np.linalg.norm(part[:, :2] - np.asarray(com, float)[:2], axis=1)
+        keep = d <= d.min() + share * (d.max() - d.min())
+        return part[keep] if min_points <= keep.sum() <= 0.8 * len(part) else None
     c0, u = axis
     s = (part - c0) @ u
     keep = s >= s.max() - share * (s.max() - s.min())

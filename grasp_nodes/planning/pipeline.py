@@ -121,6 +121,8 @@ class PlannerConfig:
                                       # its candidates added to the first's before the screen (development
                                       # scenes: pan 24 vs 20 of 60, knife 15 vs 13 of 15; bench paper's
                                       # ours_noend is the planner without it)
+    weight_end_curved: bool = False   # ... and on a part that is not straight (a kettle's loop), its points
+                                      # nearest the weight's vertical line
     complete_loops: bool = False      # with complete_body: a requested region that fits a circular loop (a
                                       # mug's, kettle's or pot's handle) gets its tube's unseen half and turn
                                       # added to the check cloud (grasping.completion.complete_loop); off:
@@ -560,7 +562,7 @@ class Planner:
         """``cands`` followed by the candidates generated (as the first ones, another seed) on the
         end of the requested straight part nearest the weight ``com``; ``cands`` alone where the
         part is not straight or that generation returns nothing."""
-        sub = weight_end_region(grounded.region_points[0], com)
+        sub = weight_end_region(grounded.region_points[0], com, curved=self.cfg.weight_end_curved)
         if sub is None:
             return cands
         g2 = replace(grounded, region_points=(sub.astype(np.float32),) + tuple(grounded.region_points[1:]))

@@ -97,3 +97,17 @@ def test_the_weight_end_of_a_straight_part():
     assert weight_end_region(np.c_[rng.uniform(0, 0.1, 500), rng.uniform(0, 0.1, 500), np.zeros(500)],
                              com=(0.0, 0.0, 0.0)) is None
     assert weight_end_region(part[:20], com=(-0.12, 0.0, 0.0)) is None   # too few points
+
+
+def test_the_weight_end_of_a_loop_by_horizontal_distance():
+    from grasp_nodes.grasping.refine import weight_end_region
+    # a D loop in the xz plane beside a body whose axis (the weight's line) is x = y = 0
+    t = np.linspace(-np.pi / 2, np.pi / 2, 400)
+    loop = np.c_[0.06 + 0.05 * np.cos(t), np.zeros_like(t), 0.1 + 0.05 * np.sin(t)]
+    assert weight_end_region(loop, com=(0.0, 0.0, 0.05)) is None            # straight parts only
+    near = weight_end_region(loop, com=(0.0, 0.0, 0.05), curved=True)
+    assert near is not None and 0.2 * len(loop) < len(near) < 0.8 * len(loop)
+    assert near[:, 0].max() <= 0.06 + 0.4 * 0.05 + 1e-9                   # the turns by the body
+    bar = _handle()
+    assert np.allclose(weight_end_region(bar, com=(-0.12, 0.0, 0.0), curved=True),
+                       weight_end_region(bar, com=(-0.12, 0.0, 0.0)))     # a straight part: as before
