@@ -399,6 +399,7 @@ ABLATION_CONFIG: dict[str, dict] = {
     "ours_slide": dict(slide_to_weight=True),     # single: with the copies slid towards the weight (session 18)
     "ours_noend": dict(weight_end=False),         # single: no second generation on a straight part's
                                                   # end nearest the weight (sessions 1-18)
+    "ours_endcurved": dict(weight_end_curved=True),  # single: the second generation on a loop's end too
     "ours_loops": dict(complete_loops=True),      # checks on the loop handles' completed tube (session 19)
     "ours_fcfirst": dict(fc_first=True),          # single: force-closed-on-the-cloud first (sessions 2-6)
 }

@@ -121,8 +121,11 @@ class PlannerConfig:
                                       # its candidates added to the first's before the screen (development
                                       # scenes: pan 24 vs 20 of 60, knife 15 vs 13 of 15; bench paper's
                                       # ours_noend is the planner without it)
+    weight_end_samples: int = 96      # grasps sampled in that second generation (0 = num_samples; development
+                                      # pans 18 of 45 with 96, 17 with 256, 12 with 64; knives equal)
     weight_end_curved: bool = False   # ... and on a part that is not straight (a kettle's loop), its points
-                                      # nearest the weight's vertical line
+                                      # nearest the weight's vertical line (off: development kettles 9 vs 18
+                                      # of 30, no_contact 6 vs 1; mugs the same 17)
     complete_loops: bool = False      # with complete_body: a requested region that fits a circular loop (a
                                       # mug's, kettle's or pot's handle) gets its tube's unseen half and turn
                                       # added to the check cloud (grasping.completion.complete_loop); off:
@@ -153,6 +156,8 @@ class PlannerConfig:
     def validate(self) -> "PlannerConfig":
         if self.num_samples < 1 or self.num_returned < 1 or self.max_ik_attempts < 1:
             raise ValueError("num_samples, num_returned and max_ik_attempts must be >= 1")
+        if self.weight_end_samples < 0:
+            raise ValueError(f"weight_end_samples must be >= 0, got {self.weight_end_samples}")
         if not 0 <= self.pregrasp_offset_m < 1:
             raise ValueError(f"pregrasp_offset_m must be in [0, 1) m, got {self.pregrasp_offset_m}")
         if not 0 <= self.seed < 2**31 or not 0 <= self.generate_retries <= 10:
@@ -384,7 +389,7 @@ class Planner:
 
     def _generate(self, res, dl, grounded: Grounded, jobs: list[tuple[str, int]], seed_offset: int = 0,
                   cloud=None, sink: bool = False, centre: bool = True, centre_part: bool = False,
-                  view_gate_deg: float = 0.0) -> dict:
+                  view_gate_deg: float = 0.0, num_samples: int | None = None) -> dict:
         """arm -> ArmCandidates (reachable-first), retrying with new seeds on NO_GRASP
         (``seed + seed_offset + attempt``); with ``centre`` centred (on the region's points with
         ``centre_part``; not those closing within ``view_gate_deg`` of the camera's line of
@@ -399,7 +404,7 @@ class Planner:
                 seed = self.cfg.seed + seed_offset + attempt if self.cfg.seed else 0
                 try:
                     c = self._stage(res, f"generate_{arm}", "generate", dl, lambda: self.stages.generate(
-                        arm, grounded, region, seed, self.cfg.num_samples, self.cfg.num_returned, dl))
+                        arm, grounded, region, seed, num_samples or self.cfg.num_samples, self.cfg.num_returned, dl))
                 except _StageError as e:
                     if e.err.status == Status.NO_GRASP and attempt < self.cfg.generate_retries:
                         continue
@@ -568,7 +573,8 @@ class Planner:
         g2 = replace(grounded, region_points=(sub.astype(np.float32),) + tuple(grounded.region_points[1:]))
         try:
             extra = self._generate(res, dl, g2, [(arm, 0)], seed_offset=1000, cloud=cloud, sink=self.cfg.sink,
-                                   centre=self.cfg.centre, centre_part=self.cfg.centre_part)[arm]
+                                   centre=self.cfg.centre, centre_part=self.cfg.centre_part,
+                                   num_samples=self.cfg.weight_end_samples or None)[arm]
         except _StageError as e:
             if e.err.status in (Status.NO_GRASP, Status.NO_IK):
                 return cands

@@ -565,7 +565,7 @@ def test_a_second_generation_on_the_weight_end(on):
 
     class Seen(Scripted):
         def generate(self, arm, grounded, region, seed, n, k, dl):
-            regions.append((seed, np.asarray(grounded.region_points[region]).copy()))
+            regions.append((seed, np.asarray(grounded.region_points[region]).copy(), n))
             return super().generate(arm, grounded, region, seed, n, k, dl)
     parsed = replace(single(), object="pan")
     st = Seen(parsed, Grounded(np.r_[obj, bar], (bar,)), gen=lambda a, r, s: cands(3), ik=lambda a, T: True)
@@ -574,8 +574,9 @@ def test_a_second_generation_on_the_weight_end(on):
     res = Planner(cfg, st, G).plan("x")
     assert res.ok and len(regions) == (2 if on else 1)
     if on:
-        (s0, r0), (s1, r1) = regions
+        (s0, r0, n0), (s1, r1, n1) = regions
         assert s1 != s0 and len(r1) < 0.6 * len(r0)
+        assert (n0, n1) == (cfg.num_samples, cfg.weight_end_samples)
         assert r1[:, 0].max() < 0.62 + 0.45 * 0.18                # the end nearest the body at x = 0.6
     regions.clear()
     st.grounded = Grounded(obj, (obj[:60],))                   # a blob: not straight, one generation
