@@ -121,6 +121,9 @@ class PlannerConfig:
                                       # its candidates added to the first's before the screen (development
                                       # scenes: pan 24 vs 20 of 60, knife 15 vs 13 of 15; bench paper's
                                       # ours_noend is the planner without it)
+    weight_end_gate_ratio: float = 1.0  # ... only when no generated candidate's predicted load ratio is below
+                                      # this (none is predicted to carry the weight: development pans 1.15-1.81,
+                                      # knives, hammers, spatulas 0.001-0.56; 0 = always)
     weight_end_samples: int = 96      # grasps sampled in that second generation (0 = num_samples; development
                                       # pans 18 of 45 with 96, 17 with 256, 12 with 64; knives equal)
     weight_end_curved: bool = False   # ... and on a part that is not straight (a kettle's loop), its points
@@ -156,8 +159,8 @@ class PlannerConfig:
     def validate(self) -> "PlannerConfig":
         if self.num_samples < 1 or self.num_returned < 1 or self.max_ik_attempts < 1:
             raise ValueError("num_samples, num_returned and max_ik_attempts must be >= 1")
-        if self.weight_end_samples < 0:
-            raise ValueError(f"weight_end_samples must be >= 0, got {self.weight_end_samples}")
+        if self.weight_end_samples < 0 or not self.weight_end_gate_ratio >= 0:
+            raise ValueError("weight_end_samples and weight_end_gate_ratio must be >= 0")
         if not 0 <= self.pregrasp_offset_m < 1:
             raise ValueError(f"pregrasp_offset_m must be in [0, 1) m, got {self.pregrasp_offset_m}")
         if not 0 <= self.seed < 2**31 or not 0 <= self.generate_retries <= 10:
@@ -493,7 +496,9 @@ class Planner:
                 mass = self._mass_prior(parsed.object) if self.cfg.weight_check else 0.0
                 com = self._com_prior(parsed, grounded) if mass > 0 else None
                 part = grounded.region_points[0] if self.cfg.complete_body and len(grounded.region_points[0]) else None
-                if self.cfg.weight_end and mass > 0 and len(grounded.region_points[0]):
+                if self.cfg.weight_end and mass > 0 and len(grounded.region_points[0]) and (
+                        not self.cfg.weight_end_gate_ratio > 0
+                        or self._short_of_weight(cands, cloud, com, mass, self.cfg.weight_end_gate_ratio)):
                     cands = self._with_weight_end(res, dl, arm, cands, grounded, cloud,
                                                   estimate_com(cloud) if com is None else com)
                 if self.cfg.slide_to_weight and mass > 0 and part is not None:
@@ -538,14 +543,15 @@ class Planner:
                                                             grounded.viewpoint)[0] for r in regions])
         return cloud.astype(np.float32)
 
-    def _short_of_weight(self, cands: ArmCandidates, cloud, com, mass_kg: float) -> bool:
+    def _short_of_weight(self, cands: ArmCandidates, cloud, com, mass_kg: float, gate: float | None = None) -> bool:
         """Whether every candidate's predicted load ratio (the weight ``mass_kg`` at ``com``,
         default the cloud's footprint estimate; :func:`grasp_nodes.planning.single.predicted_load_ratio`,
-        the screen's order) is at least ``roll_gate_ratio`` (False when the gate is off)."""
-        if not self.cfg.roll_gate_ratio > 0 or not len(cands):
+        the screen's order) is at least ``gate`` (default ``roll_gate_ratio``; False when it is 0)."""
+        gate = self.cfg.roll_gate_ratio if gate is None else gate
+        if not gate > 0 or not len(cands):
             return False
         r = predicted_load_ratio(cands.poses, cloud, self.gripper, mass_kg, com)
-        return bool(np.min(r) >= self.cfg.roll_gate_ratio)
+        return bool(np.min(r) >= gate)
 
     def _with_rolls(self, arm: str, cands: ArmCandidates, grounded: Grounded, cloud=None) -> ArmCandidates:
         """``cands`` followed by their roll variants that pass the cloud checks

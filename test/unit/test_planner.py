@@ -569,10 +569,16 @@ def test_a_second_generation_on_the_weight_end(on):
             return super().generate(arm, grounded, region, seed, n, k, dl)
     parsed = replace(single(), object="pan")
     st = Seen(parsed, Grounded(np.r_[obj, bar], (bar,)), gen=lambda a, r, s: cands(3), ik=lambda a, T: True)
-    cfg = replace(CFG, screen_single=True, weight_end=on, roll_gate_ratio=0.0, reach_filter=False,
-                  sink=False, centre=False, part_com=False, slide_off_part=False)
+    cfg = replace(CFG, screen_single=True, weight_end=on, weight_end_gate_ratio=0.0, roll_gate_ratio=0.0,
+                  reach_filter=False, sink=False, centre=False, part_com=False, slide_off_part=False)
     res = Planner(cfg, st, G).plan("x")
     assert res.ok and len(regions) == (2 if on else 1)
+    for gate, n in ((1e-9, 2), (1e9, 1)):      # the gate: only when no candidate carries the weight
+        regions.clear()
+        assert Planner(replace(cfg, weight_end_gate_ratio=gate), st, G).plan("x").ok
+        assert len(regions) == (n if on else 1)
+    regions.clear()
+    res = Planner(cfg, st, G).plan("x")
     if on:
         (s0, r0, n0), (s1, r1, n1) = regions
         assert s1 != s0 and len(r1) < 0.6 * len(r0)
