@@ -119,8 +119,8 @@ class PlannerConfig:
     weight_end: bool = True           # single arm, with the weight order: a straight part's end nearest the
                                       # weight (grasping.refine.weight_end_region) gets a second generation,
                                       # its candidates added to the first's before the screen (development
-                                      # scenes: pan 24 vs 20 of 60, knife 15 vs 13 of 15; bench paper's
-                                      # ours_noend is the planner without it)
+                                      # pans 24 vs 20 of 60; bench paper's pans 11 vs 9 of 30, single GSR
+                                      # 0.719 vs 0.710; its ours_noend is the planner without it)
     weight_end_gate_ratio: float = 1.0  # ... only when no generated candidate's predicted load ratio is below
                                       # this (none is predicted to carry the weight: development pans 1.15-1.81,
                                       # knives, hammers, spatulas 0.001-0.56; 0 = always)
