@@ -299,7 +299,8 @@ WEIGHT_END_MIN_POINTS = 30
 
 def weight_end_region(part_cloud, com, share: float = WEIGHT_END_SHARE,
                       elongation: float = WEIGHT_SLIDE_ELONGATION,
-                      min_points: int = WEIGHT_END_MIN_POINTS, curved: bool = False) -> np.ndarray | None:
+                      min_points: int = WEIGHT_END_MIN_POINTS, curved: bool = False,
+                      skip: float = 0.0) -> np.ndarray | None:
     """The points of a straight part (spread ratio of its first two principal axes >=
     ``elongation``) within ``share`` of its length from the end nearest the weight's point
     ``com``, for the generator to sample a second set of grasps on; None for a part that is not
@@ -321,5 +322,6 @@ def weight_end_region(part_cloud, com, share: float = WEIGHT_END_SHARE,
         return part[keep] if min_points <= keep.sum() <= 0.8 * len(part) else None
     c0, u = axis
     s = (part - c0) @ u
-    keep = s >= s.max() - share * (s.max() - s.min())
+    span = s.max() - s.min()
+    keep = (s >= s.max() - share * span) & (s <= s.max() - skip * span)     # ``skip``: not the last of it
     return part[keep] if keep.sum() >= min_points else None

@@ -126,6 +126,8 @@ class PlannerConfig:
                                       # knives, hammers, spatulas 0.001-0.56; 0 = always)
     weight_end_samples: int = 96      # grasps sampled in that second generation (0 = num_samples; development
                                       # pans 18 of 45 with 96, 17 with 256, 12 with 64; knives equal)
+    weight_end_skip: float = 0.0      # ... leaving out this share of the part's length at its very end (0.1:
+                                      # development pans 14 vs 19 of 46, off_part 4 vs 3)
     weight_end_curved: bool = False   # ... and on a part that is not straight (a kettle's loop), its points
                                       # nearest the weight's vertical line (off: development kettles 9 vs 18
                                       # of 30, no_contact 6 vs 1; mugs the same 17)
@@ -159,8 +161,8 @@ class PlannerConfig:
     def validate(self) -> "PlannerConfig":
         if self.num_samples < 1 or self.num_returned < 1 or self.max_ik_attempts < 1:
             raise ValueError("num_samples, num_returned and max_ik_attempts must be >= 1")
-        if self.weight_end_samples < 0 or not self.weight_end_gate_ratio >= 0:
-            raise ValueError("weight_end_samples and weight_end_gate_ratio must be >= 0")
+        if self.weight_end_samples < 0 or not self.weight_end_gate_ratio >= 0 or not 0 <= self.weight_end_skip < 0.4:
+            raise ValueError("weight_end_samples and weight_end_gate_ratio must be >= 0, weight_end_skip in [0, 0.4)")
         if not 0 <= self.pregrasp_offset_m < 1:
             raise ValueError(f"pregrasp_offset_m must be in [0, 1) m, got {self.pregrasp_offset_m}")
         if not 0 <= self.seed < 2**31 or not 0 <= self.generate_retries <= 10:
@@ -573,7 +575,8 @@ class Planner:
         """``cands`` followed by the candidates generated (as the first ones, another seed) on the
         end of the requested straight part nearest the weight ``com``; ``cands`` alone where the
         part is not straight or that generation returns nothing."""
-        sub = weight_end_region(grounded.region_points[0], com, curved=self.cfg.weight_end_curved)
+        sub = weight_end_region(grounded.region_points[0], com, curved=self.cfg.weight_end_curved,
+                                skip=self.cfg.weight_end_skip)
         if sub is None:
             return cands
         g2 = replace(grounded, region_points=(sub.astype(np.float32),) + tuple(grounded.region_points[1:]))

@@ -111,3 +111,10 @@ def test_the_weight_end_of_a_loop_by_horizontal_distance():
     bar = _handle()
     assert np.allclose(weight_end_region(bar, com=(-0.12, 0.0, 0.0), curved=True),
                        weight_end_region(bar, com=(-0.12, 0.0, 0.0)))     # a straight part: as before
+
+
+def test_the_weight_end_can_leave_out_the_very_end():
+    from grasp_nodes.grasping.refine import weight_end_region
+    part = _handle()
+    sub = weight_end_region(part, com=(-0.12, 0.0, 0.0), skip=0.1)
+    assert sub is not None and sub[:, 0].min() >= 0.1 * 0.15 - 2e-3 and sub[:, 0].max() <= 0.4 * 0.15 + 2e-3
