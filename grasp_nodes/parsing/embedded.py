@@ -858,12 +858,6 @@ class EmbeddedParser:
             if last_end is not None and self._in_another_clause(t, last_end, pm.start):
                 ctx.notes.append(f"'{pm.surface}' is mentioned, not asked for")
                 continue
-            j = pm.start - 1
-            while j >= 0 and t[j] in L.DETERMINERS:
-                j -= 1
-            if j >= 0 and (t[j] in L.NEGATORS or t[j] in ("dont", "cant")):
-                ctx.avoided.update(pm.parts)
-                continue                          # "by the hilt, not the blade"
             owner = self._owner(ctx, pm, mentions, target)
             if owner is not None and owner is not target and owner.cats[:1] != target.cats[:1]:
                 continue                          # a part of a reference object
