@@ -73,6 +73,8 @@ pair_selector:
     max_part_energy: 1.0e+9
     friction: 0.8
     max_pairs: 4096
+    min_load_factor: 1.5         # a pair must carry this many times the weight it is asked for
+    fallback_load_factor: 1.0    # ... or, when none does, this many (>= min_load_factor: no fallback)
 arm_ik:
   ros__parameters:
     ik:

@@ -173,10 +173,11 @@ def _cmd_bag_repair(args) -> int:
 def _cmd_bench(args) -> int:
     from .bench import BENCHMARKS, run_benchmark
     names = BENCHMARKS if args.name == "all" else [args.name]
-    if args.single_only and names != ["paper"]:
-        raise SystemExit("--single-only is an option of `bench paper` only")
+    if (args.single_only or args.keep_oracle) and names != ["paper"]:
+        raise SystemExit("--single-only and --keep-oracle are options of `bench paper` only")
+    opts = {k: True for k in ("single_only", "keep_oracle") if getattr(args, k)}
     for n in names:
-        res = run_benchmark(n, quick=args.quick, **({"single_only": True} if args.single_only else {}))
+        res = run_benchmark(n, quick=args.quick, **opts)
         print(json.dumps(res, indent=2))
     return 0
 
@@ -247,6 +248,9 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--single-only", action="store_true",
                    help="paper: rerun the single-arm trials only, the dual-arm trials and every oracle kept "
                         "from the last full run's benchmarks/results/paper_trials.json (for a single-arm change)")
+    p.add_argument("--keep-oracle", action="store_true",
+                   help="paper: rerun every method's trials, each scene's oracle kept from the last full run's "
+                        "benchmarks/results/paper_trials.json (for a planner change: the oracle reads the mesh)")
     p.set_defaults(func=_cmd_bench)
 
     sub.add_parser("dataset", help="generate the labelled grasp dataset (grasp-nodes dataset --help)")

@@ -15,6 +15,8 @@ lifting and shaking the object together (``physics.mujoco_trial.DualTrialModel``
 Parse and grounding run once per trial and every method gets the same scene, parse and grounding:
 
 * ``ours``: part-guided diffusion on the grounded part (dual: the two grounded regions);
+* ``ours_latereach``: the reach bound applied after the generator's cut to its best
+  ``num_returned`` candidates, not before it (``reach_before_cut`` off: sessions 1-19's planner);
 * ``ours_noend`` (single): without the second generation on a straight part's end nearest the
   weight (``weight_end`` off: the planner of sessions 1-18);
 * ``ours_slide`` (single, ``bench ablations``): with the copies slid along a straight handle
@@ -86,14 +88,15 @@ import numpy as np
 
 from .tasks import DUAL, SEED_BASE, SINGLE, paper_scene, scene_seed
 
-SINGLE_METHODS = ("ours", "ours_noend", "ours_session14", "ours_nosink", "ours_gt", "unconstrained", "antipodal")
-DUAL_METHODS = ("ours", "ours_session14", "ours_centredualall", "ours_nocentredual", "ours_gt", "fps_knn")
+SINGLE_METHODS = ("ours", "ours_latereach", "ours_noend", "ours_nosink", "ours_gt", "unconstrained", "antipodal")
+DUAL_METHODS = ("ours", "ours_latereach", "ours_centredualall", "ours_nocentredual", "ours_gt", "fps_knn")
 #: The earlier levers' ablations (sessions 4-7), run by `grasp-nodes bench ablations` on the
 #: same scenes and trial code (docs/paper_benchmark.md keeps their last `bench paper` figures).
 SINGLE_ABLATIONS = ("ours_noscreen", "ours_noweight", "ours_lpweight", "ours_footcom", "ours_fcfirst",
                     "ours_tight", "ours_noreach", "ours_nocentre", "ours_nocomplete", "ours_roll",
-                    "ours_norollgate", "ours_face", "ours_session13", "ours_slide")
-DUAL_ABLATIONS = ("ours_noweight", "ours_tight", "ours_noreach", "ours_nopairretry", "ours_nocomplete")
+                    "ours_norollgate", "ours_face", "ours_session13", "ours_slide", "ours_session14")
+DUAL_ABLATIONS = ("ours_noweight", "ours_tight", "ours_noreach", "ours_nopairretry", "ours_nocomplete",
+                  "ours_session14")
 #: External baselines (grasp_nodes.baselines), run where `make baselines` installed them.
 BASELINES = ("cgn", "gpg")
 
@@ -377,6 +380,8 @@ ABLATION_CONFIG: dict[str, dict] = {
     "ours_noscreen": dict(screen_single=False),
     "ours_tight": dict(open_wide=False),          # always the pre-shape, not the commanded opening
     "ours_noreach": dict(reach_filter=False),     # every candidate goes to IK
+    "ours_latereach": dict(reach_before_cut=False),  # the reach bound after the generator's cut to
+                                                  # num_returned, not before it (sessions 1-19)
     "ours_nocentre": dict(centre=False),          # single: not centred on the cloud between the pads
     "ours_centreall": dict(centre_part=False),    # single: centred on every point between the pads (sessions 3-10)
     "ours_nocentredual": dict(centre_dual=False),  # dual: the candidates not centred
@@ -632,36 +637,41 @@ def plot(summary: dict, path_prefix) -> list[str]:
     return files
 
 
-def kept_rows(path) -> tuple[list[dict], dict]:
-    """From a full run's trials file: its dual-arm rows as they are, and each single-arm
-    scene's oracle by (category, seed). Raises FileNotFoundError / ValueError when the file is
-    missing or is not a full run."""
+def kept_rows(path, modes=("single",)) -> tuple[list[dict], dict]:
+    """From a full run's trials file: its dual-arm rows as they are, and the oracle of each
+    scene of ``modes`` by (category, seed). Raises FileNotFoundError / ValueError when the file
+    is missing or is not a full run."""
     with open(path, encoding="utf-8") as fh:
         old = json.load(fh)
     dual = [r for r in old if r["mode"] == "dual"]
-    oracle = {(r["category"], r["seed"]): r["oracle"] for r in old if r["mode"] == "single" and "oracle" in r}
-    need = {(c, scene_seed(c, i)) for c in SINGLE for i in range(30)}
+    oracle = {(r["category"], r["seed"]): r["oracle"] for r in old if r["mode"] in modes and "oracle" in r}
+    need = {(c, scene_seed(c, i)) for m in modes for c in (SINGLE if m == "single" else DUAL) for i in range(30)}
     if len(dual) != 30 * len(DUAL) or not need <= set(oracle):
-        raise ValueError(f"{path} is not a full run of `bench paper` (dual rows {len(dual)}, single oracles "
-                         f"{len(need & set(oracle))} of {len(need)}): run it without --single-only first")
+        raise ValueError(f"{path} is not a full run of `bench paper` (dual rows {len(dual)}, oracles "
+                         f"{len(need & set(oracle))} of {len(need)}): run it without --single-only / "
+                         "--keep-oracle first")
     return dual, oracle
 
 
 def run(quick: bool = False, workers: int | None = None, trials: int | None = None,
-        single_only: bool = False) -> dict:
+        single_only: bool = False, keep_oracle: bool = False) -> dict:
     """``single_only``: for a change to the single-arm planner only, the single-arm trials are
     run again (every single-arm method, no oracle) and the dual-arm trials and every oracle are
     kept from the last full run's paper_trials.json (the dual-arm planner and the oracle did not
-    change; the output says so under ``single_only_refresh``)."""
+    change; the output says so under ``single_only_refresh``). ``keep_oracle``: every method's
+    trials run again, each scene's oracle kept from that file (the oracle reads the mesh, not
+    the planner; ``oracle_kept`` says so)."""
     from ..paths import project_root, results_dir
     workers = workers or (1 if quick else max(1, min(2, os.cpu_count() or 1)))
     kept = None
-    if single_only:
+    if single_only or keep_oracle:
         if quick or trials:
-            raise ValueError("single_only needs the full run's scenes (no quick, no trials)")
+            raise ValueError("single_only / keep_oracle need the full run's scenes (no quick, no trials)")
         path = results_dir() / "paper_trials.json"
-        kept = kept_rows(path)
-        tasks = [("single", c, i, methods_for("single"), False) for c in SINGLE for i in range(30)]
+        kept = kept_rows(path, ("single",) if single_only else ("single", "dual"))
+        modes = ("single",) if single_only else ("single", "dual")
+        tasks = [(m, c, i, methods_for(m), False) for m in modes for c in (SINGLE if m == "single" else DUAL)
+                 for i in range(30)]
     else:
         tasks = tasks_for(quick, trials)
     t0 = time.perf_counter()
@@ -670,14 +680,16 @@ def run(quick: bool = False, workers: int | None = None, trials: int | None = No
         dual, oracle = kept
         for r in rows:
             r["oracle"] = oracle[(r["category"], r["seed"])]
-        rows = rows + dual
+        rows = rows + (dual if single_only else [])
     from ..planning.pipeline import PlannerConfig, Planner
     out = {"trials_total": len(rows), "workers": workers, "planner": f"{Planner.__module__}.{Planner.__name__}",
            "planner_config": PlannerConfig.from_cell().__dict__, "seed_base": SEED_BASE,
            "baselines_run": list(baselines_available()),
            "baselines_not_installed": [b for b in BASELINES if b not in baselines_available()],
            **summarise(rows), "trials_wall_s": round(time.perf_counter() - t0, 1)}
-    if kept is not None:
+    if keep_oracle and not single_only:
+        out["oracle_kept"] = "every method's trials rerun; each scene's oracle kept from the previous full run's paper_trials.json"
+    elif kept is not None:
         out["single_only_refresh"] = ("single-arm trials rerun; dual-arm trials and every oracle kept from the "
                                       "previous full run's paper_trials.json")
     res = results_dir()

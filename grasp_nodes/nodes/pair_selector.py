@@ -49,6 +49,13 @@ class PairSelector(Node):
                                         float_range=(0.01, 3.0)),
                 max_pairs=params.dynamic("max_pairs", "most pairs examined", field="pair.max_pairs",
                                          int_range=(1, 1_000_000)),
+                min_load_factor=params.dynamic("min_load_factor", "times its weight a pair must carry (with a "
+                                               "mass in the request)", field="pair.min_load_factor",
+                                               float_range=(0.01, 100.0)),
+                fallback_load_factor=params.dynamic("fallback_load_factor", "when no pair carries min_load_factor: "
+                                                    "the pairs that carry this many times the weight (>= "
+                                                    "min_load_factor: none)", field="pair.fallback_load_factor",
+                                                    float_range=(0.01, 100.0)),
             ),
         ).validate()
         try:
@@ -97,7 +104,9 @@ class PairSelector(Node):
         response.load_factor = float(res.load_factor)
         response.status = int(Status.SUCCESS)
         response.message = (f"pair ({res.left}, {res.right}) spacing {res.spacing_m:.3f} m, "
-                            f"epsilon {res.epsilon:.4f}")
+                            f"epsilon {res.epsilon:.4f}"
+                            + (f"; no pair carries {cfg.min_load_factor:g} x the weight, this one "
+                               f"{res.load_factor:.2f} x" if res.load_fallback else ""))
 
 
 def main(args=None):

@@ -100,7 +100,8 @@ class LocalStages:
         ik_p = cell_parameters("arm_ik")
         ik = IKConfig(**{k.split(".", 1)[1]: v for k, v in ik_p.items() if k.startswith("ik.")}).validate()
         sel_p = cell_parameters("pair_selector")
-        pair = PairConfig(**{k: sel_p[k] for k in ("max_global_energy", "max_part_energy", "friction", "max_pairs")
+        pair = PairConfig(**{k: sel_p[k] for k in ("max_global_energy", "max_part_energy", "friction", "max_pairs",
+                                                       "min_load_factor", "fallback_load_factor")
                              if k in sel_p}).validate()
         sampler = SamplerConfig(cloud_collision_filter=bool(gen_p.get("collision_filter", True)))
         return cls(parser or make_parser("embedded"), grounder, model, load_gripper(model.cfg.gripper),

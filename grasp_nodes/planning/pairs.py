@@ -61,6 +61,10 @@ class PairConfig:
     object_collision: bool = True  # drop candidates whose gripper (at its width) meets the cloud
     object_mass_kg: float = 0.0    # > 0: the pair must carry this weight at the estimated COM
     min_load_factor: float = 1.5   # ... this many times over (the lift and shake add ~0.5 g: docs/judge.md)
+    fallback_load_factor: float = 1.0  # when no pair carries min_load_factor: the pairs that carry this
+                                   # many times the weight, in the same order (>= the minimum: none;
+                                   # development pots: 2 selections that found nothing -> 2 pairs that
+                                   # lifted the pot; docs/kinematics_and_planning.md)
     max_results: int = 1           # valid pairs to find (best first): the planner tries them in order
     certificates: bool = True      # decide force closure and the weight by certificates where they are
                                    # certain (the same answers; False: the 6-D hull and a load program
@@ -71,8 +75,8 @@ class PairConfig:
             raise ValueError("collision_margin_m >= 0, friction > 0 and max_pairs >= 1 are required")
         if self.max_results < 1:
             raise ValueError("max_results must be >= 1")
-        if not (0 <= self.object_mass_kg < 100 and self.min_load_factor > 0):
-            raise ValueError("object_mass_kg must be in [0, 100) kg and min_load_factor > 0")
+        if not (0 <= self.object_mass_kg < 100 and self.min_load_factor > 0 and self.fallback_load_factor > 0):
+            raise ValueError("object_mass_kg must be in [0, 100) kg, min_load_factor and fallback_load_factor > 0")
         return self
 
 
@@ -90,6 +94,7 @@ class PairResult:
     rejected_load: int = 0                # pairs that could not carry the object's weight (tip or slip)
     load_factor: float = float("nan")     # how many times its weight the chosen pair carries (nan: not checked)
     ranked: tuple = ()                    # (left, right) of every valid pair found, best first (up to max_results)
+    load_fallback: bool = False           # True: no pair carried min_load_factor; these carry fallback_load_factor
 
 
 def grasp_load_generators(cloud, gripper: GripperModel, T, width: float, com, friction: float = 0.8,
@@ -184,6 +189,7 @@ def select_pair(left: Candidates, right: Candidates, cloud: np.ndarray, gripper:
     considered = rej_col = rej_fc = rej_load = 0
     certificates = []      # the load programs' duals of pairs that could not carry the weight
     closed = force_closure if cfg.certificates else (lambda W: epsilon_quality(W) > FC_EPS)
+    carried = {}           # (i, j) -> load factor of the force-closed pairs whose program ran
     found = []
     for spacing, i, j in pairs:
         if len(found) >= cfg.max_results:
@@ -203,17 +209,26 @@ def select_pair(left: Candidates, right: Candidates, cloud: np.ndarray, gripper:
             G, groups = np.vstack([Gl, Gr]), np.concatenate([pl, 2 + pr])
             # a dual of an earlier pair's program that bounds this pair's load below the
             # requirement rejects it without a program of its own (weak duality: exact)
-            if cfg.certificates and certificates and load_upper_bound(G, groups, weight, gripper.grip_force,
-                                                 np.array(certificates)) < cfg.min_load_factor - 1e-9:
+            if cfg.certificates and certificates and load_upper_bound(
+                    G, groups, weight, gripper.grip_force, np.array(certificates)) < \
+                    min(cfg.min_load_factor, cfg.fallback_load_factor) - 1e-9:
                 rej_load += 1
                 continue
             load, y = generators_load_factor(G, groups, weight, gripper.grip_force)
             if load < cfg.min_load_factor:
-                if y is not None and MAX_CERTIFICATES > 0:
+                carried[(i, j)] = (spacing, load)
+                if y is not None and MAX_CERTIFICATES > 0 and load < cfg.fallback_load_factor:
                     certificates = (certificates + [y])[-MAX_CERTIFICATES:]
                 rej_load += 1
                 continue
         found.append((i, j, spacing, load))
+    fallback = False
+    if not found and cfg.fallback_load_factor < cfg.min_load_factor:
+        # no pair with the margin: those that carry the weight with the smaller one, in the
+        # same order (the examined pairs' programs are not run again)
+        found = [(i, j, sp, ld) for (i, j), (sp, ld) in carried.items() if ld >= cfg.fallback_load_factor]
+        found = sorted(found, key=lambda f: -f[2])[:cfg.max_results]
+        fallback = bool(found)
     if not found:
         raise GraspNodesError(Status.NO_GRASP,
                               f"no cooperative pair: {n_all} pairs, energy rejected {rejected_energy}, "
@@ -222,4 +237,4 @@ def select_pair(left: Candidates, right: Candidates, cloud: np.ndarray, gripper:
     i, j, spacing, load = found[0]
     eps = epsilon_quality(np.vstack([fc_l[i], fc_r[j]]))
     return PairResult(i, j, spacing, eps, considered, rejected_energy, rej_col, rej_fc, rej_obj,
-                      rej_load, load, tuple((a, b) for a, b, *_ in found))
+                      rej_load, load, tuple((a, b) for a, b, *_ in found), fallback)

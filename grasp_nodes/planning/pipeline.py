@@ -154,6 +154,11 @@ class PlannerConfig:
                                       # IK) -> both arms generate again, generate_retries times
     reach_filter: bool = True         # drop the candidates whose grasp or pre-grasp no IK can reach
                                       # (grasp_nodes.kinematics.reach: a provable bound)
+    reach_before_cut: bool = True     # with reach_filter: the generator returns every candidate that passed
+                                      # its filters, the bound drops the unreachable ones, and the best
+                                      # num_returned of those left go on (development pots 36 vs 29 of 70,
+                                      # basins 26 vs 25 of 30, single arm 50 vs 48 of 75; bench paper's
+                                      # ours_latereach is the planner without it)
     sink: bool = True                 # single arm: each candidate moved along its approach towards the
                                       # middle of the part between its pads, as deep as the gripper stays
                                       # free of the cloud and table (grasping.cloud.sink_on_cloud)
@@ -407,14 +412,21 @@ class Planner:
         def work(arm, region):
             for attempt in range(1 + self.cfg.generate_retries):
                 seed = self.cfg.seed + seed_offset + attempt if self.cfg.seed else 0
+                early = self.cfg.reach_filter and self.cfg.reach_before_cut
                 try:
                     c = self._stage(res, f"generate_{arm}", "generate", dl, lambda: self.stages.generate(
-                        arm, grounded, region, seed, num_samples or self.cfg.num_samples, self.cfg.num_returned, dl))
+                        arm, grounded, region, seed, num_samples or self.cfg.num_samples,
+                        0 if early else self.cfg.num_returned, dl))
                 except _StageError as e:
                     if e.err.status == Status.NO_GRASP and attempt < self.cfg.generate_retries:
                         continue
                     errors[arm] = e
                     return
+                if early and len(c):
+                    keep = np.flatnonzero(self._reach().within(arm, c.poses, self.cfg.pregrasp_offset_m))
+                    # the generator's order kept; where none is in reach, the best as before (the
+                    # bound below then says so after centring)
+                    c = c.take(keep[:self.cfg.num_returned] if len(keep) else np.arange(min(len(c), self.cfg.num_returned)))
                 if len(c) and centre:
                     P, W = centre_on_cloud(c.poses, c.widths, cloud, self.gripper, self.cfg.table_z,
                                            part_cloud=_region(grounded, region) if centre_part else None,

@@ -166,3 +166,13 @@ def test_single_only_refresh_keeps_a_full_runs_dual_rows_and_oracles(tmp_path):
         kept_rows(p)
     with pytest.raises(ValueError, match="full run's scenes"):
         __import__("grasp_nodes.bench.paper", fromlist=["run"]).run(quick=True, single_only=True)
+    with pytest.raises(ValueError, match="full run's scenes"):
+        __import__("grasp_nodes.bench.paper", fromlist=["run"]).run(trials=2, keep_oracle=True)
+    # --keep-oracle: the dual scenes' oracles too; a file without them is not a full run
+    p.write_text(json.dumps(rows[:-1] + [{**rows[-1], "oracle": {"success": False}}]))
+    with pytest.raises(ValueError, match="oracles 211 of 330"):
+        kept_rows(p, ("single", "dual"))
+    full = [{**r, "oracle": r.get("oracle", {"success": True, "k": r["seed"]})} for r in rows]
+    p.write_text(json.dumps(full))
+    _, both = kept_rows(p, ("single", "dual"))
+    assert len(both) == 30 * (len(SINGLE) + len(DUAL)) and both[("pot", scene_seed("pot", 3))]["k"] == scene_seed("pot", 3)

@@ -123,6 +123,28 @@ def test_weight_check_rejects_pairs_that_let_the_object_tip(gripper):
     assert np.isnan(unchecked.load_factor)
 
 
+def test_weight_fallback_takes_the_pairs_that_carry_the_bare_weight_when_none_has_the_margin(gripper):
+    """No pair carries 1.5 x the weight: with ``fallback_load_factor`` the pairs that carry it
+    1.0 x are taken (the default), in spacing order and flagged; without it (a fallback at the
+    minimum) the selection fails; a pair that carries less than the fallback is never taken."""
+    cloud = box_cloud()
+    left, right = cands([0.14, 0.13]), cands([0.06, 0.07])     # both near the +y end
+    lf = select_pair(left, right, cloud, gripper, PairConfig(object_mass_kg=0.05)).load_factor
+    mass = 0.05 * lf / 1.25              # the widest pair carries about 1.25 x this mass
+    with pytest.raises(GraspNodesError, match="weight"):
+        select_pair(left, right, cloud, gripper, PairConfig(object_mass_kg=mass, fallback_load_factor=1.5))
+    r = select_pair(left, right, cloud, gripper, PairConfig(object_mass_kg=mass, max_results=4))
+    assert r.load_fallback and 1.0 <= r.load_factor < 1.5 and r.rejected_load >= 1
+    spacing = [np.linalg.norm(left.poses[a][:3, 3] - right.poses[b][:3, 3]) for a, b in r.ranked]
+    assert spacing == sorted(spacing, reverse=True)
+    strict = select_pair(left, right, cloud, gripper, PairConfig(object_mass_kg=0.5 * mass, fallback_load_factor=1.0))
+    assert not strict.load_fallback and strict.load_factor >= 1.5      # the margin met: no fallback
+    with pytest.raises(GraspNodesError, match="weight"):               # nothing carries even 1.0 x
+        select_pair(left, right, cloud, gripper, PairConfig(object_mass_kg=2 * mass, fallback_load_factor=1.0))
+    with pytest.raises(ValueError):
+        PairConfig(fallback_load_factor=0.0).validate()
+
+
 def test_cloud_index_is_memoised_by_content_and_crops_the_pad_slab_exactly(gripper):
     from grasp_nodes.grasping import cloud as C
     pts = box_cloud(ext=(0.06, 0.04, 0.10), n=6000)
@@ -158,10 +180,11 @@ def test_certificates_decide_exactly_what_the_hull_and_the_programs_would(grippe
     real = pairs.generators_load_factor
     monkeypatch.setattr(pairs, "generators_load_factor", lambda *a: programs.append(1) or real(*a))
 
-    def select(mass, certificates):
+    def select(mass, certificates, fallback=1.5):
         try:
             r = select_pair(left, right, cloud, gripper, PairConfig(object_mass_kg=mass, max_results=3,
-                                                                    certificates=certificates))
+                                                                    certificates=certificates,
+                                                                    fallback_load_factor=fallback))
             return (r.ranked, r.rejected_load, r.rejected_force_closure, r.rejected_collision,
                     r.pairs_considered, repr(r.load_factor), r.epsilon)
         except GraspNodesError as e:
@@ -171,6 +194,10 @@ def test_certificates_decide_exactly_what_the_hull_and_the_programs_would(grippe
     assert [select(m, False) for m in (0.0, 4.0, 6.0)] == fast
     assert "weight 15" in fast[2] and fast[1][1] == 0
     assert len(programs) - with_duals >= 2 * with_duals    # the duals spared most programs
+    # with the weight fallback (the default, 1.0 x) the duals reject only below it: the same answers
+    soft = [select(m, True, 1.0) for m in (4.0, 6.0, 12.0)]
+    assert [select(m, False, 1.0) for m in (4.0, 6.0, 12.0)] == soft
+    assert soft[0] == fast[1] and soft[1][0] and "weight" in soft[2]
     wide = select_pair(cands([0.13, 0.05, 0.0]), cands([-0.13, -0.05, 0.02]), cloud, gripper,
                        PairConfig(max_results=9))
     assert wide.ranked == select_pair(cands([0.13, 0.05, 0.0]), cands([-0.13, -0.05, 0.02]), cloud, gripper,

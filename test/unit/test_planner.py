@@ -328,6 +328,36 @@ def test_an_arm_with_nothing_in_reach_hands_over_to_the_other():
     assert "right arm): all 4 candidates out of the arm's reach" in res.message
 
 
+class Cutting(Scripted):
+    """A generator that returns its best ``k`` (0 = every one), as the generator node does."""
+
+    def generate(self, arm, grounded, region, seed, n, k, dl):
+        self.log.append(("generate", arm, region, seed, k))
+        c = self.gen(arm, region, seed)
+        return c.take(np.arange(len(c))[:k or None])
+
+
+@pytest.mark.parametrize("early", [True, False])
+def test_the_reach_bound_runs_before_the_generators_cut(early):
+    """40 survivors, the best 35 out of reach: with ``reach_before_cut`` the generator is asked
+    for every one and the 5 in reach go on (best first); without, its best 32 are all out of
+    reach and the arm fails NO_IK after its retries."""
+    cfg = replace(CFG, reach_before_cut=early, num_returned=32)
+    st = Cutting(single("left"), grounded(0.1), gen=lambda a, r, s: far_cands(40, near=5), ik=lambda a, T: True)
+    res = Planner(cfg, st, G).plan("x")
+    asked = [c[4] for c in st.log if c[0] == "generate"]
+    if early:
+        assert res.ok and asked == [0] and res.grasps[0].pose[0, 3] == pytest.approx(0.6)
+        assert res.grasps[0].global_energy == 35.0          # the generator's rank kept
+    else:
+        assert res.status == Status.NO_IK and set(asked) == {32} and len(asked) == 1 + CFG.generate_retries   # the asked arm only
+        assert "all 32 candidates out of the arm's reach" in res.message
+    # nothing in reach at all: the best num_returned go on and the bound after centring says so
+    st = Cutting(single("left"), grounded(0.1), gen=lambda a, r, s: far_cands(40), ik=lambda a, T: True)
+    res = Planner(cfg, st, G).plan("x")
+    assert res.status == Status.NO_IK and "all 32 candidates out of the arm's reach" in res.message
+
+
 def test_dual_pairs_are_selected_among_reachable_candidates():
     st = Scripted(dual(), grounded(0.15, -0.15), gen=lambda a, r, s: far_cands(5, near=2, y=0.15 if a == "left" else -0.15),
                   ik=lambda a, T: True)
