@@ -17,6 +17,8 @@ Parse and grounding run once per trial and every method gets the same scene, par
 * ``ours``: part-guided diffusion on the grounded part (dual: the two grounded regions);
 * ``ours_latereach``: the reach bound applied after the generator's cut to its best
   ``num_returned`` candidates, not before it (``reach_before_cut`` off: sessions 1-19's planner);
+* ``ours_norings``: the revolved-body completion only where the whole fit passes, not on a
+  body's ring slices when a lid, floor or top seen from above fails it (``complete_rings`` off);
 * ``ours_noend`` (single): without the second generation on a straight part's end nearest the
   weight (``weight_end`` off: the planner of sessions 1-18);
 * ``ours_slide`` (single, ``bench ablations``): with the copies slid along a straight handle
@@ -88,15 +90,16 @@ import numpy as np
 
 from .tasks import DUAL, SEED_BASE, SINGLE, paper_scene, scene_seed
 
-SINGLE_METHODS = ("ours", "ours_latereach", "ours_noend", "ours_nosink", "ours_gt", "unconstrained", "antipodal")
-DUAL_METHODS = ("ours", "ours_latereach", "ours_centredualall", "ours_nocentredual", "ours_gt", "fps_knn")
+SINGLE_METHODS = ("ours", "ours_latereach", "ours_norings", "ours_noend", "ours_gt", "unconstrained", "antipodal")
+DUAL_METHODS = ("ours", "ours_latereach", "ours_norings", "ours_nocentredual", "ours_gt", "fps_knn")
 #: The earlier levers' ablations (sessions 4-7), run by `grasp-nodes bench ablations` on the
 #: same scenes and trial code (docs/paper_benchmark.md keeps their last `bench paper` figures).
 SINGLE_ABLATIONS = ("ours_noscreen", "ours_noweight", "ours_lpweight", "ours_footcom", "ours_fcfirst",
                     "ours_tight", "ours_noreach", "ours_nocentre", "ours_nocomplete", "ours_roll",
-                    "ours_norollgate", "ours_face", "ours_session13", "ours_slide", "ours_session14")
+                    "ours_norollgate", "ours_face", "ours_session13", "ours_slide", "ours_session14",
+                    "ours_nosink")
 DUAL_ABLATIONS = ("ours_noweight", "ours_tight", "ours_noreach", "ours_nopairretry", "ours_nocomplete",
-                  "ours_session14")
+                  "ours_session14", "ours_centredualall")
 #: External baselines (grasp_nodes.baselines), run where `make baselines` installed them.
 BASELINES = ("cgn", "gpg")
 
@@ -380,6 +383,8 @@ ABLATION_CONFIG: dict[str, dict] = {
     "ours_noscreen": dict(screen_single=False),
     "ours_tight": dict(open_wide=False),          # always the pre-shape, not the commanded opening
     "ours_noreach": dict(reach_filter=False),     # every candidate goes to IK
+    "ours_norings": dict(complete_rings=False),   # the revolved-body completion only where the whole fit
+                                                  # passes (sessions 8-19: never on pots, pans, kettles)
     "ours_latereach": dict(reach_before_cut=False),  # the reach bound after the generator's cut to
                                                   # num_returned, not before it (sessions 1-19)
     "ours_nocentre": dict(centre=False),          # single: not centred on the cloud between the pads

@@ -33,6 +33,8 @@ RESIDUAL_REL = 0.05
 MIN_ARC_RAD = np.pi / 2        # the body seen over at least this much of a turn
 PART_EXCLUDE_M = 0.006         # object points this near a part point are the part's, not the body's
 TURNS = (0.5 * np.pi, np.pi, 1.5 * np.pi)
+RING_MIN_SLICES = 3            # a body whose full fit fails is fitted again on its ring slices: at least this many
+RING_MIN_SHARE = 0.2           # ... holding at least this share of the body's points
 KEEP_EVERY = 2                 # of the turned copies' points, every this many kept
 
 
@@ -43,46 +45,79 @@ class AxisFit:
     residual_m: float           # median |distance to the axis - slice radius|
     arc_rad: float              # the observed body's angular extent about the axis
     why: str = ""
+    slices: tuple | None = None  # the ring slices' lower heights when only those were fitted (None: all)
 
 
-def fit_vertical_axis(body: np.ndarray) -> AxisFit:
+def _slice_fit(pts: np.ndarray, ks: np.ndarray, n: int):
+    """``(centre (2,), r² per slice (n,))``: the common-centre least-squares circle fit of
+    points ``pts`` in slices ``ks`` (0..n-1)."""
+    A = np.zeros((len(pts), 2 + n))
+    A[:, 0], A[:, 1] = 2 * pts[:, 0], 2 * pts[:, 1]
+    A[np.arange(len(pts)), 2 + ks] = 1.0
+    b = pts[:, 0] ** 2 + pts[:, 1] ** 2
+    sol, *_ = np.linalg.lstsq(A, b, rcond=None)
+    c = sol[:2]
+    return c, sol[2:] + c @ c
+
+
+def fit_vertical_axis(body: np.ndarray, ring_slices: bool = False) -> AxisFit:
     """The vertical axis a revolved ``body`` (N,3) would turn about: a common centre with a
     radius per :data:`SLICE_M` slice, fitted by linear least squares on
-    ``x² + y² = 2 cx x + 2 cy y + c_k``; ``ok`` when the residual and the seen arc pass."""
+    ``x² + y² = 2 cx x + 2 cy y + c_k``; ``ok`` when the residual and the seen arc pass.
+
+    With ``ring_slices``: when that fit is no surface of revolution,
+    the slices whose own points lie on their circle (the walls) are fitted again alone, at
+    least :data:`RING_MIN_SLICES` of them holding :data:`RING_MIN_SHARE` of the points. A slice
+    that is a filled disc seen from above (a pot's lid, a pan's or kettle's top or floor) spreads
+    its radii from the axis to the wall and fails the whole fit otherwise; ``slices`` then
+    names the height slices (``z_min + SLICE_M * k``) the fit holds."""
     body = np.asarray(body, float).reshape(-1, 3)
     none = AxisFit(False, np.zeros(2), np.inf, 0.0)
     if len(body) < 3 * MIN_SLICE_POINTS:
         return AxisFit(False, np.zeros(2), np.inf, 0.0, "too few body points")
-    k = np.floor((body[:, 2] - body[:, 2].min()) / SLICE_M).astype(int)
+    z0 = float(body[:, 2].min())
+    k = np.floor((body[:, 2] - z0) / SLICE_M).astype(int)
     counts = np.bincount(k)
     used = np.flatnonzero(counts >= MIN_SLICE_POINTS)
     if len(used) == 0:
         return AxisFit(False, none.centre, np.inf, 0.0, "no slice with enough points")
     sel = np.isin(k, used)
     pts, ks = body[sel], np.searchsorted(used, k[sel])
-    A = np.zeros((len(pts), 2 + len(used)))
-    A[:, 0], A[:, 1] = 2 * pts[:, 0], 2 * pts[:, 1]
-    A[np.arange(len(pts)), 2 + ks] = 1.0
-    b = pts[:, 0] ** 2 + pts[:, 1] ** 2
-    sol, *_ = np.linalg.lstsq(A, b, rcond=None)
-    c = sol[:2]
-    r2 = sol[2:] + c @ c
+    c, r2 = _slice_fit(pts, ks, len(used))
     if (r2 <= 0).any():
         return AxisFit(False, c, np.inf, 0.0, "a slice has no real radius")
     radius = np.sqrt(r2)[ks]
     d = np.linalg.norm(pts[:, :2] - c, axis=1)
     res = float(np.median(np.abs(d - radius)))
+    tol = max(RESIDUAL_ABS_M, RESIDUAL_REL * float(np.median(radius)))
+    rings = None
+    if res > tol and ring_slices:
+        # each slice's own residual: the walls' slices lie on their circles, a disc's do not
+        err = np.abs(d - radius)
+        own = np.array([np.median(err[ks == j]) for j in range(len(used))])
+        ring = own <= np.maximum(RESIDUAL_ABS_M, RESIDUAL_REL * np.sqrt(r2))
+        on = ring[ks]
+        if ring.sum() >= RING_MIN_SLICES and on.sum() >= RING_MIN_SHARE * len(body):
+            pts, ks = pts[on], np.searchsorted(np.flatnonzero(ring), ks[on])
+            c, r2 = _slice_fit(pts, ks, int(ring.sum()))
+            if (r2 <= 0).any():
+                return AxisFit(False, c, np.inf, 0.0, "a slice has no real radius")
+            radius = np.sqrt(r2)[ks]
+            d = np.linalg.norm(pts[:, :2] - c, axis=1)
+            res = float(np.median(np.abs(d - radius)))
+            tol = max(RESIDUAL_ABS_M, RESIDUAL_REL * float(np.median(radius)))
+            rings = tuple(float(z0 + SLICE_M * j) for j in used[ring])
     ang = np.sort(np.arctan2(pts[:, 1] - c[1], pts[:, 0] - c[0]))
     gaps = np.diff(np.r_[ang, ang[0] + 2 * np.pi])
     arc = float(2 * np.pi - gaps.max())
-    if res > max(RESIDUAL_ABS_M, RESIDUAL_REL * float(np.median(radius))):
+    if res > tol:
         return AxisFit(False, c, res, arc, "not a surface of revolution")
     if arc < MIN_ARC_RAD:
         return AxisFit(False, c, res, arc, "too little of the body seen")
-    return AxisFit(True, c, res, arc)
+    return AxisFit(True, c, res, arc, slices=rings)
 
 
-def revolve_complete(object_points, part_points=None) -> tuple[np.ndarray, AxisFit]:
+def revolve_complete(object_points, part_points=None, ring_slices: bool = False) -> tuple[np.ndarray, AxisFit]:
     """``(cloud, fit)``: ``object_points`` (N,3) plus, where the body (the points farther than
     :data:`PART_EXCLUDE_M` from every ``part_points`` point) fits a vertical axis, the body
     turned by :data:`TURNS` about it (every :data:`KEEP_EVERY`-th point of the copies);
@@ -92,9 +127,21 @@ def revolve_complete(object_points, part_points=None) -> tuple[np.ndarray, AxisF
     if part_points is not None and len(part_points):
         d = cKDTree(np.asarray(part_points, float).reshape(-1, 3)).query(obj, distance_upper_bound=PART_EXCLUDE_M)[0]
         body = obj[~np.isfinite(d)]
-    fit = fit_vertical_axis(body)
+    fit = fit_vertical_axis(body, ring_slices)
     if not fit.ok:
         return obj, fit
+    if fit.slices is not None:
+        # only the walls are turned: the points of the ring slices on their slice's circle (a
+        # disc turned about its axis adds nothing; a spout or a lid's overhang would be turned
+        # into a phantom ring)
+        keep = np.zeros(len(body), bool)
+        d = np.linalg.norm(body[:, :2] - fit.centre, axis=1)
+        for lo in fit.slices:
+            m = (body[:, 2] >= lo - 1e-9) & (body[:, 2] < lo + SLICE_M)
+            if m.any():
+                r = float(np.median(d[m]))
+                keep |= m & (np.abs(d - r) <= max(2 * RESIDUAL_ABS_M, 2 * RESIDUAL_REL * r))
+        body = body[keep]
     rel = body[:, :2] - fit.centre
     out = []
     for t in TURNS:

@@ -131,6 +131,12 @@ class PlannerConfig:
     weight_end_curved: bool = False   # ... and on a part that is not straight (a kettle's loop), its points
                                       # nearest the weight's vertical line (off: development kettles 9 vs 18
                                       # of 30, no_contact 6 vs 1; mugs the same 17)
+    complete_rings: bool = True       # with complete_body: a body whose whole fit fails is fitted again on its
+                                      # ring slices alone, the walls (a lid, a floor or a top seen from above is
+                                      # a filled disc that spreads its slice's radii: pots, pans and kettles
+                                      # failed the fit on every development scene), and its walls are turned
+                                      # (development pot / pan / kettle: GSR 38 vs 38 of 70, CFR 40 vs 36;
+                                      # bench paper's ours_norings is the planner without it)
     complete_loops: bool = False      # with complete_body: a requested region that fits a circular loop (a
                                       # mug's, kettle's or pot's handle) gets its tube's unseen half and turn
                                       # added to the check cloud (grasping.completion.complete_loop); off:
@@ -551,7 +557,7 @@ class Planner:
             return grounded.object_points
         regions = [r for r in grounded.region_points if len(r)]
         part = np.concatenate(regions) if regions else None
-        cloud = revolve_complete(grounded.object_points, part)[0]
+        cloud = revolve_complete(grounded.object_points, part, ring_slices=self.cfg.complete_rings)[0]
         if self.cfg.complete_loops and regions:
             cloud = np.concatenate([cloud] + [complete_loop(r, grounded.object_points, self.cfg.table_z,
                                                             grounded.viewpoint)[0] for r in regions])

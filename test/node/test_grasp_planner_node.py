@@ -102,7 +102,8 @@ def fake_generator(ns):
 
 class RecordingPairSelector(PairSelector):
     def _select(self, request, response):
-        WORLD.log.append(("select", request.collision_margin_m))
+        WORLD.log.append(("select", request.collision_margin_m, len(request.left_candidates),
+                          len(request.right_candidates)))
         super()._select(request, response)
 
 
@@ -276,14 +277,16 @@ def test_every_writable_parameter_changes_the_next_plan(graph):
 
     def stages(r):
         return [t.stage for t in r.timings]
-    for name, value in (("num_samples", 64), ("num_returned", 7), ("seed", 5), ("max_frame_age_s", 0.3),
+    for name, value in (("num_samples", 64), ("num_returned", 3), ("seed", 5), ("max_frame_age_s", 0.3),
                         ("collision_margin_m", 0.02), ("pregrasp_offset_m", 0.05)):
         set_(name, value)
     r, _ = plan(graph, "hold the keyboard with both hands")
     assert r.status == Status.SUCCESS, r.message
-    assert sorted(asked("generate")) == [("left_arm", 64, 7, 5), ("right_arm", 64, 7, 5)]
+    # the generators are asked for every survivor (the reach bound runs before the cut); the
+    # best num_returned of the 5 each returns in reach go on to the pair selection
+    assert sorted(asked("generate")) == [("left_arm", 64, 0, 5), ("right_arm", 64, 0, 5)]
     assert asked("ground") == [(pytest.approx(0.3),)]
-    assert asked("select") == [(pytest.approx(0.02),)] and asked("ik") == [(pytest.approx(0.05),)]
+    assert asked("select") == [(pytest.approx(0.02), 3, 3)] and asked("ik") == [(pytest.approx(0.05),)]
     # max_ik_attempts: pairs tried where every IK fails
     WORLD.ik_shift = 1.2
     set_("max_ik_attempts", 2)

@@ -52,6 +52,51 @@ def test_a_body_that_is_not_revolved_gets_nothing():
     assert not fit.ok and "little" in fit.why
 
 
+def lidded_pot(n_lid=10000, spout=False):
+    """A seen pot: the camera-side wall (0.12 m tall, r 0.12) and, on top, its whole lid, a
+    filled disc seen from above (and a spout-like stub on one wall slice)."""
+    rng = np.random.default_rng(5)
+    wall = seen_cylinder(centre=(0.7, 0.0), radius=0.12, height=0.12, n=6000)
+    r, a = 0.124 * np.sqrt(rng.uniform(0, 1, n_lid)), rng.uniform(0, 2 * np.pi, n_lid)
+    lid = np.c_[0.7 + r * np.cos(a), r * np.sin(a), 0.122 + rng.normal(0, 0.0005, n_lid)]
+    parts = [wall, lid]
+    if spout:
+        parts.append(np.c_[rng.uniform(0.53, 0.58, 150), rng.uniform(-0.01, 0.01, 150), rng.uniform(0.05, 0.058, 150)])
+    return np.concatenate(parts)
+
+
+def test_a_lid_seen_from_above_fails_the_whole_fit_and_the_walls_fit_alone():
+    """A filled disc on top spreads its slice's radii from the axis to the rim: the whole fit
+    says no surface of revolution; fitted on its ring slices the wall gives the axis, and only
+    the wall's points are turned (neither the lid's nor a stub's on a wall slice)."""
+    pot = lidded_pot(spout=True)
+    cloud, fit = revolve_complete(pot)
+    assert not fit.ok and "revolution" in fit.why and len(cloud) == len(pot)
+    cloud, fit = revolve_complete(pot, ring_slices=True)
+    assert fit.ok and np.linalg.norm(fit.centre - [0.7, 0.0]) < 3e-3, fit
+    assert fit.slices is not None and max(fit.slices) < 0.12          # the lid's slice is not a ring
+    added = cloud[len(pot):]
+    d = np.linalg.norm(added[:, :2] - [0.7, 0.0], axis=1)
+    assert len(added) > 4000 and np.allclose(d, 0.12, atol=5e-3)     # the turned walls only
+    assert added[:, 2].max() < 0.121                                   # no turned lid
+    back = added[added[:, 0] > 0.7 + 0.1]
+    assert len(back) > 500                                             # the far wall the camera missed
+    # a body whose whole fit passes is completed as before, rings or not
+    body = seen_cylinder()
+    assert np.array_equal(revolve_complete(body, ring_slices=True)[0], revolve_complete(body)[0])
+
+
+def test_ring_slices_do_not_make_a_revolved_body_of_what_is_not_one():
+    rng = np.random.default_rng(6)
+    box = np.c_[rng.uniform(0.5, 0.7, 3000), np.full(3000, 0.05), rng.uniform(0, 0.1, 3000)]   # a wall
+    bar = np.c_[rng.uniform(0.5, 0.8, 3000), rng.uniform(-0.01, 0.01, 3000), rng.uniform(0, 0.03, 3000)]  # a knife
+    for pts in (box, bar, np.r_[box, bar]):
+        cloud, fit = revolve_complete(pts, ring_slices=True)
+        assert not fit.ok and len(cloud) == len(pts)
+    lid_only = lidded_pot()[6000:]                                     # a disc: no ring slice at all
+    assert not revolve_complete(lid_only, ring_slices=True)[1].ok
+
+
 def test_screen_puts_collision_free_grasps_off_the_part_after_those_on_it(gripper):
     # two posts 0.1 m apart, the first the requested part: a grasp on each, both collision-free;
     # given the part, the one on it goes first whatever the generator's order
