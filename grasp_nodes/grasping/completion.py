@@ -49,15 +49,21 @@ class AxisFit:
 
 
 def _slice_fit(pts: np.ndarray, ks: np.ndarray, n: int):
-    """``(centre (2,), r² per slice (n,))``: the common-centre least-squares circle fit of
-    points ``pts`` in slices ``ks`` (0..n-1)."""
+    """``(centre (2,), r² per slice (n,), |radial error| per point or None, median error,
+    accepted median error)`` of the common-centre least-squares circle fit of points ``pts``
+    in slices ``ks`` (0..n-1); the errors are None / inf where a slice has no real radius."""
     A = np.zeros((len(pts), 2 + n))
     A[:, 0], A[:, 1] = 2 * pts[:, 0], 2 * pts[:, 1]
     A[np.arange(len(pts)), 2 + ks] = 1.0
     b = pts[:, 0] ** 2 + pts[:, 1] ** 2
     sol, *_ = np.linalg.lstsq(A, b, rcond=None)
     c = sol[:2]
-    return c, sol[2:] + c @ c
+    r2 = sol[2:] + c @ c
+    if (r2 <= 0).any():
+        return c, r2, None, np.inf, 0.0
+    radius = np.sqrt(r2)[ks]
+    err = np.abs(np.linalg.norm(pts[:, :2] - c, axis=1) - radius)
+    return c, r2, err, float(np.median(err)), max(RESIDUAL_ABS_M, RESIDUAL_REL * float(np.median(radius)))
 
 
 def fit_vertical_axis(body: np.ndarray, ring_slices: bool = False) -> AxisFit:
@@ -83,29 +89,20 @@ def fit_vertical_axis(body: np.ndarray, ring_slices: bool = False) -> AxisFit:
         return AxisFit(False, none.centre, np.inf, 0.0, "no slice with enough points")
     sel = np.isin(k, used)
     pts, ks = body[sel], np.searchsorted(used, k[sel])
-    c, r2 = _slice_fit(pts, ks, len(used))
-    if (r2 <= 0).any():
+    c, r2, err, res, tol = _slice_fit(pts, ks, len(used))
+    if err is None:
         return AxisFit(False, c, np.inf, 0.0, "a slice has no real radius")
-    radius = np.sqrt(r2)[ks]
-    d = np.linalg.norm(pts[:, :2] - c, axis=1)
-    res = float(np.median(np.abs(d - radius)))
-    tol = max(RESIDUAL_ABS_M, RESIDUAL_REL * float(np.median(radius)))
     rings = None
     if res > tol and ring_slices:
         # each slice's own residual: the walls' slices lie on their circles, a disc's do not
-        err = np.abs(d - radius)
         own = np.array([np.median(err[ks == j]) for j in range(len(used))])
         ring = own <= np.maximum(RESIDUAL_ABS_M, RESIDUAL_REL * np.sqrt(r2))
         on = ring[ks]
         if ring.sum() >= RING_MIN_SLICES and on.sum() >= RING_MIN_SHARE * len(body):
             pts, ks = pts[on], np.searchsorted(np.flatnonzero(ring), ks[on])
-            c, r2 = _slice_fit(pts, ks, int(ring.sum()))
-            if (r2 <= 0).any():
+            c, r2, err, res, tol = _slice_fit(pts, ks, int(ring.sum()))
+            if err is None:
                 return AxisFit(False, c, np.inf, 0.0, "a slice has no real radius")
-            radius = np.sqrt(r2)[ks]
-            d = np.linalg.norm(pts[:, :2] - c, axis=1)
-            res = float(np.median(np.abs(d - radius)))
-            tol = max(RESIDUAL_ABS_M, RESIDUAL_REL * float(np.median(radius)))
             rings = tuple(float(z0 + SLICE_M * j) for j in used[ring])
     ang = np.sort(np.arctan2(pts[:, 1] - c[1], pts[:, 0] - c[0]))
     gaps = np.diff(np.r_[ang, ang[0] + 2 * np.pi])
