@@ -13,8 +13,10 @@ residual within ``max(2 mm, 5 % of the radius)``) and the body is seen over at l
 turn, and then adds the body points turned by a quarter, a half and three quarters of a turn
 about that axis, every second point of the turned copies kept (the unseen back half is covered
 by the half turn and half of each quarter turn: about the seen density). The part (a handle, a spout) is not revolved: it is where it was seen. A body
-that is not revolved (a hammer, a keyboard) fails the fit and gets nothing added. Points are
-base frame, z up, metres.
+that is not revolved (a hammer, a keyboard) fails the fit and gets nothing added. With
+``ring_slices`` a body whose whole fit fails because some slices are filled discs seen from
+above (a pot's lid, a pan's floor, a kettle's top) is fitted on its ring slices alone and only
+their wall points are turned. Points are base frame, z up, metres.
 """
 from __future__ import annotations
 
