@@ -127,7 +127,7 @@ def to_candidates(poses, widths, scores, object_points, part_points, gripper: Gr
                   table_z: float | None, num_returned: int, name: str, info: dict | None = None) -> ArmCandidates:
     """The external grasps (K,4,4) T_base_grasp with openings (K,) and scores (K,) (higher is
     better) through :func:`part_filter`, :func:`fit_widths` and :func:`table_free`, best
-    ``num_returned`` first (stable: equal scores keep their order) as ArmCandidates (energies
+    ``num_returned`` (0: all) first (stable: equal scores keep their order) as ArmCandidates (energies
     = -score, score = score, as the antipodal baseline). The opening of a kept grasp is the
     external one clipped to the stroke (a grasp whose external opening exceeds ``max_width`` is
     dropped), raised where needed to the opening that clears the object points between the pads
@@ -157,7 +157,7 @@ def to_candidates(poses, widths, scores, object_points, part_points, gripper: Gr
     live, w = live[free], w[free]
     if not len(live):
         raise GraspNodesError(Status.NO_GRASP, f"no {name} grasp on the part ({info})")
-    order = np.argsort(-s[live], kind="stable")[:int(num_returned)]
+    order = np.argsort(-s[live], kind="stable")[:int(num_returned) or None]     # 0: every one
     info["n_returned"] = len(order)
     i = live[order]
     return ArmCandidates(P[i], w[order], -s[i], -s[i], s[i], info=info)

@@ -222,7 +222,9 @@ class _MethodStages:
         key = ("generate", self._generate.__name__ if self._generate else self.mode, content_key(grounded.object_points),
                content_key(grounded.region_points[region]), seed, num_samples, num_returned)
         if self._generate:
-            return self._cached(key, lambda: self._generate(grounded, region, seed, num_returned))
+            # num_returned 0 asks for every candidate (the planner's reach bound then cuts): a
+            # method's own generator makes as many as the diffusion samples
+            return self._cached(key, lambda: self._generate(grounded, region, seed, num_returned or num_samples))
         return self._cached(key, lambda: self.base.generate(arm, grounded, region, seed, num_samples, num_returned,
                                                             deadline, mode=self.mode))
 

@@ -155,6 +155,8 @@ def test_candidates_filter_rank_and_fill_fields(gripper):
     assert np.allclose(c.global_energy, -c.score) and np.allclose(c.part_energy, -c.score)
     assert c.info["dropped_part"] == 2 and c.info["dropped_width"] == 1 and c.info["n_returned"] == 2
     assert len(to_candidates(poses, widths, scores, obj, rod, gripper, 0.0, 1, "test")) == 1
+    # 0 asks for every one, as of the generator node (the planner's reach bound cuts after it)
+    assert np.allclose(to_candidates(poses, widths, scores, obj, rod, gripper, 0.0, 0, "test").score, [0.9, 0.6])
 
 
 def test_candidates_without_widths_take_the_cloud_opening(gripper):

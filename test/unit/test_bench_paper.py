@@ -176,3 +176,22 @@ def test_single_only_refresh_keeps_a_full_runs_dual_rows_and_oracles(tmp_path):
     p.write_text(json.dumps(full))
     _, both = kept_rows(p, ("single", "dual"))
     assert len(both) == 30 * (len(SINGLE) + len(DUAL)) and both[("pot", scene_seed("pot", 3))]["k"] == scene_seed("pot", 3)
+
+
+def test_a_methods_own_generator_is_asked_for_every_candidate_when_the_planner_asks_for_all():
+    """The planner asks for every survivor (num_returned 0) when its reach bound runs before
+    the cut; a method's own generator (the antipodal sampler, the external baselines) then
+    makes as many as the diffusion samples, never none."""
+    import numpy as np
+    from grasp_nodes.bench.paper import _MethodStages
+    from grasp_nodes.planning.pipeline import Grounded
+    asked = []
+
+    def own(grounded, region, seed, num_returned):
+        asked.append(num_returned)
+        return "candidates"
+    pts = np.random.default_rng(0).normal(size=(50, 3)).astype(np.float32)
+    st = _MethodStages(None, {}, generate=own)
+    assert st.generate("left", Grounded(pts, (pts[:10],)), 0, 3, 256, 0, None) == "candidates"
+    assert st.generate("left", Grounded(pts, (pts[:10],)), 0, 4, 256, 32, None) == "candidates"
+    assert asked == [256, 32]
