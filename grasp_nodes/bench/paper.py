@@ -675,8 +675,8 @@ def run(quick: bool = False, workers: int | None = None, trials: int | None = No
         if quick or trials:
             raise ValueError("single_only / keep_oracle need the full run's scenes (no quick, no trials)")
         path = results_dir() / "paper_trials.json"
-        kept = kept_rows(path, ("single",) if single_only else ("single", "dual"))
         modes = ("single",) if single_only else ("single", "dual")
+        kept = kept_rows(path, modes)
         tasks = [(m, c, i, methods_for(m), False) for m in modes for c in (SINGLE if m == "single" else DUAL)
                  for i in range(30)]
     else:

@@ -225,9 +225,9 @@ def select_pair(left: Candidates, right: Candidates, cloud: np.ndarray, gripper:
     fallback = False
     if not found and cfg.fallback_load_factor < cfg.min_load_factor:
         # no pair with the margin: those that carry the weight with the smaller one, in the
-        # same order (the examined pairs' programs are not run again)
-        found = [(i, j, sp, ld) for (i, j), (sp, ld) in carried.items() if ld >= cfg.fallback_load_factor]
-        found = sorted(found, key=lambda f: -f[2])[:cfg.max_results]
+        # order they were examined (by spacing; their programs are not run again)
+        found = [(i, j, sp, ld) for (i, j), (sp, ld) in carried.items()
+                 if ld >= cfg.fallback_load_factor][:cfg.max_results]
         fallback = bool(found)
     if not found:
         raise GraspNodesError(Status.NO_GRASP,
