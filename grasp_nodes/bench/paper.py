@@ -216,17 +216,24 @@ class _MethodStages:
         return self._cached(("ground", self._ground.__name__, tuple(regions)),
                             lambda: self._ground(parsed, regions, base))
 
-    def generate(self, arm, grounded, region, seed, num_samples, num_returned, deadline):
-        # the generator does not depend on the arm: one generation per cloud and seed
+    def generate(self, arm, grounded, region, seed, num_samples, num_returned, deadline, reach_offset_m=None):
+        # the generator does not depend on the arm: one generation per cloud and seed, every
+        # survivor kept when the arm's reach bound cuts (as the generator node cuts)
         from ..grasping.cloud import content_key
+        from ..planning.local import cut_within_reach
+        n = 0 if reach_offset_m is not None else num_returned
         key = ("generate", self._generate.__name__ if self._generate else self.mode, content_key(grounded.object_points),
-               content_key(grounded.region_points[region]), seed, num_samples, num_returned)
+               content_key(grounded.region_points[region]), seed, num_samples, n)
         if self._generate:
-            # num_returned 0 asks for every candidate (the planner's reach bound then cuts): a
-            # method's own generator makes as many as the diffusion samples
-            return self._cached(key, lambda: self._generate(grounded, region, seed, num_returned or num_samples))
-        return self._cached(key, lambda: self.base.generate(arm, grounded, region, seed, num_samples, num_returned,
-                                                            deadline, mode=self.mode))
+            # every candidate asked for: a method's own generator makes as many as the
+            # diffusion samples
+            c = self._cached(key, lambda: self._generate(grounded, region, seed, n or num_samples))
+        else:
+            c = self._cached(key, lambda: self.base.generate(arm, grounded, region, seed, num_samples, n,
+                                                             deadline, mode=self.mode))
+        if reach_offset_m is None:
+            return c
+        return cut_within_reach(c, self.base.gripper.name, num_returned, arm, reach_offset_m)
 
     def select(self, left, right, grounded, ask, deadline):
         if self._select:

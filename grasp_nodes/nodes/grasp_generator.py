@@ -98,6 +98,8 @@ class GraspGenerator(Node):
         if request.arm != self.arm_id:
             raise RequestError(f"this generator serves the {ARM_NAME[self.arm_id]} arm, the request is for the "
                                f"{ARM_NAME[request.arm]} arm")
+        if request.within_reach and not 0.0 <= request.pregrasp_offset_m <= 1.0:
+            raise RequestError(f"pregrasp_offset_m must be in [0, 1] m, got {request.pregrasp_offset_m}")
         frame = request.object_cloud.header.frame_id
         cv.check_frame(frame, cfg.base_frame, "object cloud")
         obj = cv.cloud_to_numpy(request.object_cloud, drop_invalid=False, max_points=MAX_REQUEST_POINTS)
@@ -108,7 +110,9 @@ class GraspGenerator(Node):
         with self._lock:
             # the sampling, filters and ranking the in-process stages run too (planning.local)
             cands = generate_candidates(self.model, obj, part, int(request.num_samples), int(request.num_returned),
-                                        int(request.seed), self.sampler_cfg, self.cfg.device)
+                                        int(request.seed), self.sampler_cfg, self.cfg.device,
+                                        within_reach=(ARM_NAME[self.arm_id], float(request.pregrasp_offset_m))
+                                        if request.within_reach else None)
         stamp = cv.stamp_to_ns(request.object_cloud.header.stamp)
         response.grasps = cv.arrays_to_grasps(cands.poses, cands.widths, cands.global_energy, cands.part_energy,
                                               cands.score, int(request.arm), frame, stamp)
@@ -119,7 +123,10 @@ class GraspGenerator(Node):
                             f"({'part-guided' if part is not None else 'unconstrained'}) in {info['sample_s']:.2f} s"
                             + ("; too few met the global-energy threshold, the best quarter kept"
                                if info.get("energy_relaxed") else "")
-                            + ("; none met the part-energy threshold, ranked by part energy" if info["relaxed"] else ""))
+                            + ("; none met the part-energy threshold, ranked by part energy" if info["relaxed"] else "")
+                            + (f"; {info['within_reach']} within the {ARM_NAME[self.arm_id]} arm's reach"
+                               + (" (none: the best of all returned)" if not info["within_reach"] else "")
+                               if "within_reach" in info else ""))
 
 
 def main(args=None):

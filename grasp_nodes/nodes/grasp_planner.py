@@ -195,13 +195,15 @@ class ServiceStages:
                         res.category, cv.stamp_to_ns(res.header.stamp),
                         viewpoint=np.array([res.viewpoint.x, res.viewpoint.y, res.viewpoint.z]))
 
-    def generate(self, arm, grounded, region, seed, num_samples, num_returned, deadline):
+    def generate(self, arm, grounded, region, seed, num_samples, num_returned, deadline, reach_offset_m=None):
         f = self.node.cfg.base_frame
         req = GenerateGrasps.Request(object_cloud=cv.numpy_to_cloud(grounded.object_points, f, grounded.stamp_ns),
                                      region_cloud=cv.numpy_to_cloud(grounded.region_points[region], f,
                                                                     grounded.stamp_ns),
                                      num_samples=num_samples,
-                                     num_returned=num_returned, seed=seed, arm=ARM_ID[arm])
+                                     num_returned=num_returned, seed=seed, arm=ARM_ID[arm],
+                                     within_reach=reach_offset_m is not None,
+                                     pregrasp_offset_m=float(reach_offset_m or 0.0))
         res = self._call(self.gen_cli[arm], req, deadline, f"generate ({arm} arm)")
         a = cv.grasps_to_arrays(res.grasps)
         return ArmCandidates(a["poses"], a["widths"], a["global_energy"], a["part_energy"], a["score"])

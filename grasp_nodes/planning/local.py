@@ -25,9 +25,11 @@ from .pipeline import ArmCandidates, Deadline, Grounded, PairAsk, PairChoice
 
 def generate_candidates(model, object_points: np.ndarray, region_points: np.ndarray | None, num_samples: int,
                         num_returned: int, seed: int, cfg: SamplerConfig, device: str = "cpu",
-                        mode: str | None = None) -> ArmCandidates:
+                        mode: str | None = None, within_reach: tuple[str, float] | None = None) -> ArmCandidates:
     """The generator node's work: sample, filter, rank (best first, at most ``num_returned``;
-    0 = all). Seed 0 draws a fresh one. Raises GraspNodesError: the cloud's status
+    0 = all). ``within_reach`` (arm, pre-grasp offset m): the cut keeps the best of those
+    within that arm's reach bound (:meth:`ArmCandidates.best_within_reach`, the model's
+    gripper). Seed 0 draws a fresh one. Raises GraspNodesError: the cloud's status
     (NO_DATA, NO_PART, INVALID_REQUEST) or NO_GRASP when nothing survives the filters."""
     seed = int(seed) if seed else int(np.random.SeedSequence().entropy % (2**31))
     part = region_points if region_points is not None and len(region_points) else None
@@ -39,11 +41,21 @@ def generate_candidates(model, object_points: np.ndarray, region_points: np.ndar
     if len(c) == 0:
         raise GraspNodesError(Status.NO_GRASP, f"no grasp survived the energy, part and collision filters "
                                                f"({c.n_sampled} sampled; removed by {c.why_none()})")
-    o = ranked(c, int(num_returned) or None)
+    o = ranked(c, None if within_reach is not None else int(num_returned) or None)
     score = np.nan_to_num(np.asarray(c.disc_score, float), nan=0.0)
-    return ArmCandidates(c.poses[o], c.widths[o], c.global_energy[o], c.part_energy[o], score[o],
-                         {"n_sampled": c.n_sampled, "sample_s": c.sample_s, "relaxed": c.relaxed,
-                          "energy_relaxed": c.energy_relaxed, "mode": mode})
+    out = ArmCandidates(c.poses[o], c.widths[o], c.global_energy[o], c.part_energy[o], score[o],
+                        {"n_sampled": c.n_sampled, "sample_s": c.sample_s, "relaxed": c.relaxed,
+                         "energy_relaxed": c.energy_relaxed, "mode": mode})
+    return out if within_reach is None else cut_within_reach(out, model.cfg.gripper, int(num_returned), *within_reach)
+
+
+def cut_within_reach(c: ArmCandidates, gripper: str, num_returned: int, arm: str,
+                     pregrasp_offset_m: float) -> ArmCandidates:
+    """``c``'s best ``num_returned`` within ``arm``'s reach bound for the cell with ``gripper``
+    (:meth:`ArmCandidates.best_within_reach`): what the generator node returns when asked to
+    cut within reach."""
+    from ..kinematics.reach import default_reach_bound
+    return c.best_within_reach(arm, num_returned, float(pregrasp_offset_m), default_reach_bound(gripper))
 
 
 def pair_config_for(base: PairConfig, collision_margin_m: float, max_global_energy: float = 0.0,
@@ -126,11 +138,13 @@ class LocalStages:
                         viewpoint=np.asarray(f.T_base_camera, float)[:3, 3].copy())
 
     def generate(self, arm: str, grounded: Grounded, region: int, seed: int, num_samples: int,
-                 num_returned: int, deadline: Deadline, mode: str | None = None) -> ArmCandidates:
+                 num_returned: int, deadline: Deadline, reach_offset_m: float | None = None,
+                 mode: str | None = None) -> ArmCandidates:
         """``mode``: the sampler's (None = part-guided on a region; the benches' baseline passes
         'unconstrained')."""
         return generate_candidates(self.model, grounded.object_points, grounded.region_points[region],
-                                   num_samples, num_returned, seed, self.sampler_cfg, self.device, mode=mode)
+                                   num_samples, num_returned, seed, self.sampler_cfg, self.device, mode=mode,
+                                   within_reach=None if reach_offset_m is None else (arm, reach_offset_m))
 
     def select(self, left: ArmCandidates, right: ArmCandidates, grounded: Grounded, ask: PairAsk,
                deadline: Deadline) -> list[PairChoice]:

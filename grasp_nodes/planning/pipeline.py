@@ -256,9 +256,21 @@ class ArmCandidates:
         return len(self.poses)
 
     def take(self, idx) -> "ArmCandidates":
+        """The candidates at ``idx``, in that order (how they were made, :attr:`info`, kept)."""
         idx = np.asarray(idx, dtype=np.int64)
         return ArmCandidates(*(np.asarray(a)[idx] for a in (self.poses, self.widths, self.global_energy,
-                                                             self.part_energy, self.score)))
+                                                             self.part_energy, self.score)), info=self.info)
+
+    def best_within_reach(self, arm: str, num_returned: int, pregrasp_offset_m: float, reach) -> "ArmCandidates":
+        """The best ``num_returned`` (0 = all) of those whose grasp and pre-grasp (backed off
+        ``pregrasp_offset_m``) are within ``arm``'s provable reach bound (``reach``: a
+        :class:`~grasp_nodes.kinematics.reach.ReachBound` of the cell with this gripper), the
+        generator's order kept; where none is, the best ``num_returned`` of all (the planner's
+        bound after centring then says so). ``info['within_reach']`` counts those in reach."""
+        keep = np.flatnonzero(reach.within(arm, self.poses, pregrasp_offset_m)) if len(self) else np.zeros(0, int)
+        idx = keep if len(keep) else np.arange(len(self))
+        out = self.take(idx[:num_returned] if num_returned else idx)
+        return replace(out, info={**self.info, "within_reach": int(len(keep))})
 
     @staticmethod
     def concat(parts: Sequence["ArmCandidates"]) -> "ArmCandidates":
@@ -295,7 +307,10 @@ class Stages(Protocol):
     def ground(self, parsed: ParseResult, regions: Sequence[Region], deadline: Deadline) -> Grounded: ...
 
     def generate(self, arm: str, grounded: Grounded, region: int, seed: int, num_samples: int,
-                 num_returned: int, deadline: Deadline) -> ArmCandidates: ...
+                 num_returned: int, deadline: Deadline, reach_offset_m: float | None = None) -> ArmCandidates:
+        """``reach_offset_m`` not None: the best ``num_returned`` of the survivors within the
+        arm's reach bound for a pre-grasp that far back (:meth:`ArmCandidates.best_within_reach`),
+        cut where the survivors are, so only those travel."""
 
     def select(self, left: ArmCandidates, right: ArmCandidates, grounded: Grounded, ask: PairAsk,
                deadline: Deadline) -> list[PairChoice]: ...
@@ -418,21 +433,19 @@ class Planner:
         def work(arm, region):
             for attempt in range(1 + self.cfg.generate_retries):
                 seed = self.cfg.seed + seed_offset + attempt if self.cfg.seed else 0
-                early = self.cfg.reach_filter and self.cfg.reach_before_cut
+                # reach_before_cut: the generator drops the survivors outside the reach bound
+                # before it cuts to its best num_returned (where none is in reach it returns its
+                # best, and the bound below says so after centring)
+                early = self.cfg.pregrasp_offset_m if self.cfg.reach_filter and self.cfg.reach_before_cut else None
                 try:
                     c = self._stage(res, f"generate_{arm}", "generate", dl, lambda: self.stages.generate(
                         arm, grounded, region, seed, num_samples or self.cfg.num_samples,
-                        0 if early else self.cfg.num_returned, dl))
+                        self.cfg.num_returned, dl, reach_offset_m=early))
                 except _StageError as e:
                     if e.err.status == Status.NO_GRASP and attempt < self.cfg.generate_retries:
                         continue
                     errors[arm] = e
                     return
-                if early and len(c):
-                    keep = np.flatnonzero(self._reach().within(arm, c.poses, self.cfg.pregrasp_offset_m))
-                    # the generator's order kept; where none is in reach, the best as before (the
-                    # bound below then says so after centring)
-                    c = c.take(keep[:self.cfg.num_returned] if len(keep) else np.arange(min(len(c), self.cfg.num_returned)))
                 if len(c) and centre:
                     P, W = centre_on_cloud(c.poses, c.widths, cloud, self.gripper, self.cfg.table_z,
                                            part_cloud=_region(grounded, region) if centre_part else None,

@@ -86,6 +86,38 @@ def test_bad_input(graph, mug_clouds):
     assert r.status in (Status.SUCCESS, Status.NO_GRASP), r.message
 
 
+def test_cut_within_the_arms_reach(graph, mug_clouds):
+    """within_reach: the best num_returned of the survivors in the arm's reach bound, in the
+    generator's order: the same as cutting every survivor of the same seed after the bound."""
+    from grasp_nodes.kinematics.reach import default_reach_bound
+    bound = default_reach_bound()
+    obj, part = mug_clouds
+    call = lambda req: graph.call(GenerateGrasps, "left_arm/generate_grasps", req)  # noqa: E731
+
+    def poses(r):
+        return np.array([cv.pose_to_matrix(g.pose.pose) for g in r.grasps])
+    # the mug 0.65 m out (nearly every survivor in reach), 0.8 m (half: fewer than 16 come back),
+    # 0.9 m (none: the best 16 of all)
+    for shift, offset in ((0.0, 0.1), (0.15, 0.1), (0.25, 0.1)):
+        o, p = obj + [shift, 0, 0], part + [shift, 0, 0]
+        every = call(replace_req(request(o, p, n=128, seed=4), num_returned=0))
+        cut = call(replace_req(request(o, p, n=128, seed=4), within_reach=True, pregrasp_offset_m=offset))
+        assert every.status == cut.status == Status.SUCCESS, (every.message, cut.message)
+        P = poses(every)
+        inside = P[bound.within("left", P, offset)]
+        expect = inside[:16] if len(inside) else P[:16]
+        assert np.allclose(poses(cut), expect, atol=1e-6) and f"{len(inside)} within the left arm's reach" in cut.message
+        assert ("none: the best of all returned" in cut.message) == (len(inside) == 0)
+    bad = replace_req(request(obj, part), within_reach=True, pregrasp_offset_m=-0.1)
+    assert call(bad).status == Status.INVALID_REQUEST
+
+
+def replace_req(req, **fields):
+    for k, v in fields.items():
+        setattr(req, k, v)
+    return req
+
+
 def test_missing_checkpoint_fails_fast(tmp_path):
     with pytest.raises(ConfigError, match="not found"):
         InProcess(lambda ctx: GraspGenerator(context=ctx, parameter_overrides=[

@@ -80,7 +80,8 @@ def fake_generator(ns):
         node = rclpy.create_node("fake_generator", namespace=ns, context=ctx)
 
         def fill(req, res):
-            WORLD.log.append(("generate", ns, req.num_samples, req.num_returned, req.seed))
+            WORLD.log.append(("generate", ns, req.num_samples, req.num_returned, req.seed, req.within_reach,
+                              round(req.pregrasp_offset_m, 6)))
             time.sleep(WORLD.delay_s)
             if WORLD.gen_status != Status.SUCCESS:
                 res.status, res.message = int(WORLD.gen_status), "scripted"
@@ -90,6 +91,7 @@ def fake_generator(ns):
             ys = np.clip(c[1] + np.array([0.08, 0.04, 0.0, -0.04, -0.08]), region[:, 1].min() + 0.01,
                          region[:, 1].max() - 0.01)
             poses = np.array([top_grasp(y, z=WORLD.offset[2] + 0.08, x=WORLD.offset[0]) for y in ys])
+            poses = poses[:req.num_returned or None]          # the best num_returned, as a generator cuts
             n = len(poses)
             res.grasps = cv.arrays_to_grasps(poses, np.full(n, 0.045), np.arange(n, dtype=float), np.zeros(n),
                                              np.ones(n), req.arm, "base", 1)
@@ -282,9 +284,9 @@ def test_every_writable_parameter_changes_the_next_plan(graph):
         set_(name, value)
     r, _ = plan(graph, "hold the keyboard with both hands")
     assert r.status == Status.SUCCESS, r.message
-    # the generators are asked for every survivor (the reach bound runs before the cut); the
-    # best num_returned of the 5 each returns in reach go on to the pair selection
-    assert sorted(asked("generate")) == [("left_arm", 64, 0, 5), ("right_arm", 64, 0, 5)]
+    # the generators are asked to cut to num_returned within their arm's reach for the
+    # planner's pre-grasp (the reach bound runs before the cut, where the survivors are)
+    assert sorted(asked("generate")) == [("left_arm", 64, 3, 5, True, 0.05), ("right_arm", 64, 3, 5, True, 0.05)]
     assert asked("ground") == [(pytest.approx(0.3),)]
     assert asked("select") == [(pytest.approx(0.02), 3, 3)] and asked("ik") == [(pytest.approx(0.05),)]
     # max_ik_attempts: pairs tried where every IK fails

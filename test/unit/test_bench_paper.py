@@ -195,3 +195,32 @@ def test_a_methods_own_generator_is_asked_for_every_candidate_when_the_planner_a
     assert st.generate("left", Grounded(pts, (pts[:10],)), 0, 3, 256, 0, None) == "candidates"
     assert st.generate("left", Grounded(pts, (pts[:10],)), 0, 4, 256, 32, None) == "candidates"
     assert asked == [256, 32]
+
+
+def test_the_benchs_generation_is_shared_by_the_arms_and_cut_within_each_arms_reach():
+    """Asked to cut within reach (the shipped planner's reach_before_cut), a method's stage makes
+    every candidate once per cloud and seed and cuts it within each arm's bound, as each arm's
+    generator node would."""
+    import numpy as np
+    from types import SimpleNamespace
+    from grasp_nodes.bench.paper import _MethodStages
+    from grasp_nodes.kinematics.reach import default_reach_bound
+    from grasp_nodes.planning.pipeline import ArmCandidates, Grounded
+    asked = []
+    P = np.tile(np.eye(4), (6, 1, 1))
+    P[:, :3, :3] = np.diag([1.0, -1.0, -1.0])                 # top-down, at y = +-0.5 (one arm's side each)
+    P[:, 0, 3], P[:, 1, 3] = 0.75, [0.5, -0.5, 0.5, -0.5, 0.5, -0.5]
+    every = ArmCandidates(P, np.full(6, 0.04), np.arange(6.0), np.zeros(6), np.zeros(6))
+
+    def own(grounded, region, seed, n):
+        asked.append(n)
+        return every
+    st = _MethodStages(SimpleNamespace(gripper=SimpleNamespace(name="baxter_electric")), {}, generate=own)
+    g = Grounded(np.zeros((5, 3), np.float32), (np.zeros((5, 3), np.float32),))
+    left = st.generate("left", g, 0, 3, 256, 2, None, reach_offset_m=0.1)
+    right = st.generate("right", g, 0, 3, 256, 2, None, reach_offset_m=0.1)
+    bound = default_reach_bound()
+    assert asked == [256]                                      # one generation, every candidate
+    for arm, c in (("left", left), ("right", right)):
+        inside = np.flatnonzero(bound.within(arm, P, 0.1))
+        assert 0 < len(inside) < 6 and list(c.global_energy) == list(inside[:2].astype(float))

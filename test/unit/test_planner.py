@@ -9,11 +9,13 @@ import pytest
 
 from grasp_nodes.gripper import load_gripper
 from grasp_nodes.kinematics.ik import TargetSolution
+from grasp_nodes.kinematics.reach import default_reach_bound
 from grasp_nodes.parsing.result import ParseResult, Region
 from grasp_nodes.planning.pipeline import ArmCandidates, Grounded, PairChoice, Planner, PlannerConfig
 from grasp_nodes.status import GraspNodesError, Status
 
 G = load_gripper("baxter_electric")
+REACH = default_reach_bound(G.name)
 
 
 def top_down(x, y, z=0.0):
@@ -47,12 +49,13 @@ class Scripted:
         time.sleep(self.delay)
         return self.grounded
 
-    def generate(self, arm, grounded, region, seed, n, k, dl):
+    def generate(self, arm, grounded, region, seed, n, k, dl, reach_offset_m=None):
         self.log.append(("generate", arm, region, seed))
         out = self.gen(arm, region, seed)
         if isinstance(out, GraspNodesError):
             raise out
-        return out
+        # asked to cut within reach: as the generator node does
+        return out if reach_offset_m is None else out.best_within_reach(arm, k, reach_offset_m, REACH)
 
     def select(self, left, right, grounded, ask, dl):
         self.log.append(("select", len(left), len(right), ask.collision_margin_m, ask.object_mass_kg))
@@ -303,6 +306,23 @@ def far_cands(n, near=0, y=0.0):
     return ArmCandidates(P, np.full(n, 0.04), e, e, np.zeros(n))
 
 
+def test_best_within_reach_keeps_the_generators_order_and_falls_back_to_the_best():
+    c = replace(far_cands(10, near=4), info={"n_sampled": 64})
+    k = c.best_within_reach("left", 3, 0.1, REACH)
+    assert list(k.global_energy) == [6.0, 7.0, 8.0]           # the best 3 of the 4 in reach, in order
+    assert k.info == {"n_sampled": 64, "within_reach": 4}
+    assert list(c.best_within_reach("left", 0, 0.1, REACH).global_energy) == [6.0, 7.0, 8.0, 9.0]
+    # none in reach: the best of all, said so by the count
+    none = far_cands(10).best_within_reach("left", 3, 0.1, REACH)
+    assert list(none.global_energy) == [0.0, 1.0, 2.0] and none.info["within_reach"] == 0
+    # the pre-grasp counts: a top-down grasp 0.8 m out is in reach, its pre-grasp 0.3 m above is not
+    edge = ArmCandidates(np.stack([top_down(0.8, 0.0)]), np.full(1, 0.04), np.zeros(1), np.zeros(1), np.zeros(1))
+    assert edge.best_within_reach("left", 1, 0.1, REACH).info["within_reach"] == 1
+    assert edge.best_within_reach("left", 1, 0.3, REACH).info["within_reach"] == 0
+    assert len(replace(far_cands(3), poses=np.zeros((0, 4, 4)), widths=np.zeros(0), global_energy=np.zeros(0),
+                       part_energy=np.zeros(0), score=np.zeros(0)).best_within_reach("left", 3, 0.1, REACH)) == 0
+
+
 def test_candidates_out_of_reach_never_reach_ik():
     st = Scripted(single("left"), grounded(0.1), gen=lambda a, r, s: far_cands(6, near=2), ik=lambda a, T: False)
     res = Planner(CFG, st, G).plan("x")
@@ -331,26 +351,28 @@ def test_an_arm_with_nothing_in_reach_hands_over_to_the_other():
 class Cutting(Scripted):
     """A generator that returns its best ``k`` (0 = every one), as the generator node does."""
 
-    def generate(self, arm, grounded, region, seed, n, k, dl):
-        self.log.append(("generate", arm, region, seed, k))
+    def generate(self, arm, grounded, region, seed, n, k, dl, reach_offset_m=None):
+        self.log.append(("generate", arm, region, seed, k, reach_offset_m))
         c = self.gen(arm, region, seed)
+        if reach_offset_m is not None:
+            return c.best_within_reach(arm, k, reach_offset_m, REACH)
         return c.take(np.arange(len(c))[:k or None])
 
 
 @pytest.mark.parametrize("early", [True, False])
 def test_the_reach_bound_runs_before_the_generators_cut(early):
     """40 survivors, the best 35 out of reach: with ``reach_before_cut`` the generator is asked
-    for every one and the 5 in reach go on (best first); without, its best 32 are all out of
-    reach and the arm fails NO_IK after its retries."""
+    to cut within the arm's reach (for the planner's pre-grasp) and the 5 in reach go on (best
+    first); without, its best 32 are all out of reach and the arm fails NO_IK after its retries."""
     cfg = replace(CFG, reach_before_cut=early, num_returned=32)
     st = Cutting(single("left"), grounded(0.1), gen=lambda a, r, s: far_cands(40, near=5), ik=lambda a, T: True)
     res = Planner(cfg, st, G).plan("x")
-    asked = [c[4] for c in st.log if c[0] == "generate"]
+    asked = [c[4:] for c in st.log if c[0] == "generate"]
     if early:
-        assert res.ok and asked == [0] and res.grasps[0].pose[0, 3] == pytest.approx(0.6)
+        assert res.ok and asked == [(32, cfg.pregrasp_offset_m)] and res.grasps[0].pose[0, 3] == pytest.approx(0.6)
         assert res.grasps[0].global_energy == 35.0          # the generator's rank kept
     else:
-        assert res.status == Status.NO_IK and set(asked) == {32} and len(asked) == 1 + CFG.generate_retries   # the asked arm only
+        assert res.status == Status.NO_IK and set(asked) == {(32, None)} and len(asked) == 1 + CFG.generate_retries   # the asked arm only
         assert "all 32 candidates out of the arm's reach" in res.message
     # nothing in reach at all: the best num_returned go on and the bound after centring says so
     st = Cutting(single("left"), grounded(0.1), gen=lambda a, r, s: far_cands(40), ik=lambda a, T: True)
@@ -406,9 +428,9 @@ def test_completion_reaches_the_checks_and_never_the_generator(complete):
     seen = []
 
     class Logged(Scripted):
-        def generate(self, arm, grounded, region, seed, n, k, dl):
+        def generate(self, arm, grounded, region, seed, n, k, dl, reach_offset_m=None):
             seen.append(("generate", len(grounded.object_points)))
-            return super().generate(arm, grounded, region, seed, n, k, dl)
+            return super().generate(arm, grounded, region, seed, n, k, dl, reach_offset_m)
 
         def select(self, left, right, grounded, ask, dl):
             seen.append(("select", len(grounded.object_points)))
@@ -494,9 +516,9 @@ def test_success_message_reports_the_plans_wall_time_not_the_sum_of_concurrent_s
     class Concurrent(Scripted):
         parallel_generation = True
 
-        def generate(self, arm, grounded, region, seed, n, k, dl):
+        def generate(self, arm, grounded, region, seed, n, k, dl, reach_offset_m=None):
             time.sleep(0.2)
-            return super().generate(arm, grounded, region, seed, n, k, dl)
+            return super().generate(arm, grounded, region, seed, n, k, dl, reach_offset_m)
     st = Concurrent(dual(), grounded(0.05, -0.05), gen=lambda a, r, s: cands(2, y=0.05 if a == "left" else -0.05),
                     ik=lambda a, T: True)
     t = time.monotonic()
@@ -594,9 +616,9 @@ def test_a_second_generation_on_the_weight_end(on):
     regions = []
 
     class Seen(Scripted):
-        def generate(self, arm, grounded, region, seed, n, k, dl):
+        def generate(self, arm, grounded, region, seed, n, k, dl, reach_offset_m=None):
             regions.append((seed, np.asarray(grounded.region_points[region]).copy(), n))
-            return super().generate(arm, grounded, region, seed, n, k, dl)
+            return super().generate(arm, grounded, region, seed, n, k, dl, reach_offset_m)
     parsed = replace(single(), object="pan")
     st = Seen(parsed, Grounded(np.r_[obj, bar], (bar,)), gen=lambda a, r, s: cands(3), ik=lambda a, T: True)
     cfg = replace(CFG, screen_single=True, weight_end=on, weight_end_gate_ratio=0.0, roll_gate_ratio=0.0,
