@@ -24,6 +24,13 @@ bisection on the mass and compared with the prediction.
   along the bar (its 42 mm width).
 * ``dual``: a 400 mm bar pinched top-down by two hands 300 mm apart: the weight splits, so the
   pair lifts up to 2 x 2 mu F / (g + a) while one hand at the centre lifts only half of it.
+* ``part_rule``: which part a pinch holds by, on a wall (``body``) with a 10 mm rail on two
+  posts 20 mm in front of it (``handle``), against the geometry each grasp closes on: centred on
+  the rail, 12 mm off the rail's centre from the fully open jaw (the compliant hand centres on
+  the rail; the ray grid's far finger runs out of its half stroke), straddling wall and rail,
+  and on the wall alone. The judge's rule (the part carrying at least half of every finger's
+  squeeze, :func:`grasp_nodes.physics.mujoco_trial.held_by_part`) is reported beside the ray
+  grid of sessions 1-20 (:func:`grasp_nodes.grasping.contacts.part_hit`).
 * ``shake``: the judge's own shake (:func:`grasp_nodes.physics.mujoco_trial.shake_peaks`)
   stays within the Baxter's wrist speed limit (URDF 4 rad/s).
 """
@@ -287,6 +294,66 @@ def case_preshape(gripper) -> dict:
     return out
 
 
+def rail_object(rail_height: float = 0.016):
+    """A 10 mm wall 120 mm long (``body``, label 0) on a base plate (``body``) with a rail 10 mm
+    thick and ``rail_height`` tall along it, 20 mm in front of it at 60 mm height, held by two
+    posts (``handle``, label 1): a loop handle's geometry with the faces where each pinch lands
+    known. (At 10 mm tall the ray grid's rows, 11-13 mm apart, pass above and below the rail
+    even on the centred pinch: the resolution question of docs/judge.md.)"""
+    import trimesh
+
+    from ..grasping.shapes import compose
+    parts = []
+    for ext, c, lab in (((0.07, 0.12, 0.005), (0.01, 0, 0.0025), 0),          # base plate
+                        ((0.01, 0.12, 0.08), (0, 0, 0.045), 0),               # wall, x in [-5, 5] mm
+                        ((0.01, 0.08, rail_height), (0.03, 0, 0.06), 1),      # rail, x in [25, 35] mm
+                        ((0.02, 0.01, rail_height), (0.015, 0.045, 0.06), 1),  # posts to the wall
+                        ((0.02, 0.01, rail_height), (0.015, -0.045, 0.06), 1)):
+        b = trimesh.creation.box(extents=ext)
+        b.apply_translation(c)
+        parts.append((b, lab))
+    return compose("rail", ("body", "handle"), parts, density=500.0)
+
+
+#: The part rule's cases on :func:`rail_object`: name -> (grasp centre x (m), commanded opening
+#: (None: fully open), the part both fingers close on by the geometry: "handle" or "" = not
+#: the handle alone). Top-down pinches closing along x at 60 mm height, y = 0.
+PART_RULE_CASES = {
+    "centred": (0.030, 0.020, "handle"),
+    "offset": (0.042, None, "handle"),        # pads at 19 / 65 mm: 6 and 30 mm from the rail
+    "straddle": (0.015, 0.042, ""),           # pads on the wall's back (-5 mm) and the rail's front (35 mm)
+    "wall": (0.000, 0.020, ""),
+}
+
+
+def case_part_rule(gripper) -> dict:
+    """Each of :data:`PART_RULE_CASES` squeezed in the judge: the judge's part rule (force
+    share), the ray grid's verdict and the parts each finger touches, against the geometry; and
+    the centred pinch on a 10 mm tall rail (``thin``)."""
+    from ..grasping.contacts import close_fingers_batch, part_hit
+    from ..grasping.mesh import mesh_from_object
+    from ..physics.mujoco_trial import build_trial_model, held_by_part
+    out = {}
+    agree = 0
+    cases = [(name, rail_object(), c) for name, c in PART_RULE_CASES.items()]
+    cases.append(("thin", rail_object(0.010), PART_RULE_CASES["centred"]))
+    for name, obj, (x, w, truth) in cases:
+        mesh = mesh_from_object(obj)
+        tm = build_trial_model(obj, gripper, static_config())
+        T = grasp_pose([1, 0, 0], [0, 0, -1], [x, 0, 0.06])
+        r = tm.run(T, 0, width=w)
+        rays = part_hit(close_fingers_batch(mesh, gripper, T[None], open_width=w)[0], 1)
+        force = held_by_part(r, 1)
+        agree += force == (truth == "handle")
+        out.update({f"part_rule_{name}_truth_handle": truth == "handle", f"part_rule_{name}_force": bool(force),
+                    f"part_rule_{name}_rays": bool(rays),
+                    f"part_rule_{name}_finger_parts": [[obj.part_names[k] for k in f] for f in r.finger_parts],
+                    f"part_rule_{name}_handle_share": [round(sum(v for k, v in f if k == 1) / max(sum(v for _, v in f), 1e-12), 3)
+                                                       for f in r.finger_part_forces]})
+    out["part_rule_force_agrees"] = f"{agree}/{len(cases)}"
+    return out
+
+
 def case_table(gripper, v0: float = 0.5) -> dict:
     """A box on the judge's table, launched along x at v0, slides d = v0^2 / (2 mu_table g)
     before it stops (the object-table contact takes the table's friction, not the pads')."""
@@ -327,6 +394,7 @@ def run(quick: bool = False) -> dict:
     out.update(case_vertical(g, quick))
     out.update(case_dual(g, quick))
     out.update(case_preshape(g))
+    out.update(case_part_rule(g))
     out.update(case_table(g))
     return out
 

@@ -135,7 +135,9 @@ def oracle_scene(scene, mode: str, part_name: str, budget: int = SEARCH_LADDER[0
     if len(P):
         order = np.argsort(load_ratio(obj, P, g, 1.0 if mode == "single" else 0.5, cfg), kind="stable")
         P, W = P[order], W[order]
-    out = {"success": False, "candidates": int(len(P)), "ik_ok": 0, "trials": 0, "reason": "no_candidates"}
+    label = obj.part_label(part_name) if part_name else None
+    out = {"success": False, "candidates": int(len(P)), "ik_ok": 0, "trials": 0, "reason": "no_candidates",
+           "part_label": label}
     if len(P) == 0:
         return {**out, "wall_s": round(time.perf_counter() - t0, 2)}
     y_obj = T_bo[1, 3]
@@ -152,8 +154,8 @@ def oracle_scene(scene, mode: str, part_name: str, budget: int = SEARCH_LADDER[0
             out["ik_ok"] += 1
             out["trials"] += 1
             r = run_trial(obj, T, g, seed=sim_seed, cfg=cfg, width=float(w))
-            out["reason"] = r.reason
-            if r.success:
+            out["reason"] = judge_verdict(r, label)
+            if out["reason"] == "ok":
                 out["success"] = True
                 out["grasp"], out["width"] = np.asarray(T).tolist(), float(w)
                 break
@@ -190,8 +192,8 @@ def oracle_scene(scene, mode: str, part_name: str, budget: int = SEARCH_LADDER[0
             continue
         out["trials"] += 1
         r = run_dual_trial(obj, A, B, g, seed=sim_seed, cfg=cfg, widths=(wa, wb))
-        out["reason"] = r.reason
-        if r.success:
+        out["reason"] = judge_verdict(r, label)
+        if out["reason"] == "ok":
             out["success"] = True
             out["grasp_a"], out["grasp_b"] = np.asarray(A).tolist(), np.asarray(B).tolist()
             out["widths"] = [wa, wb]
@@ -244,20 +246,31 @@ def run(quick: bool = False, trials: int | None = None, log=print, categories=No
     return out
 
 
+def judge_verdict(r, label) -> str:
+    """The judge's verdict on a trial result: its physics reason, and ``off_part`` when it held
+    but not by part ``label`` (the part rule, ``physics.mujoco_trial.held_by_part``)."""
+    from ..physics.mujoco_trial import held_by_part
+    if not r.success:
+        return r.reason
+    return "ok" if held_by_part(r, label) else "off_part"
+
+
 def rerun_found(scene, mode: str, found: dict, cfg) -> bool:
     """Whether the grasp (pair) an :func:`oracle_scene` result holds (``grasp`` / ``width`` or
     ``grasp_a`` / ``grasp_b`` / ``widths``) succeeds on the scene's target in the judge with
-    ``cfg``, at the scene's trial seed; False when the result holds none."""
+    ``cfg``, at the scene's trial seed, held by its part (``part_label``); False when the
+    result holds none."""
     from ..physics.mujoco_trial import run_dual_trial, run_trial
     g = _ctx()["gripper"]
     obj = scene.objects[0]
     sim_seed = int(scene.seed) % 100000
+    label = found.get("part_label")
     if mode == "single" and "grasp" in found:
-        return bool(run_trial(obj, np.array(found["grasp"]), g, seed=sim_seed, cfg=cfg,
-                              width=found.get("width")).success)
+        return judge_verdict(run_trial(obj, np.array(found["grasp"]), g, seed=sim_seed, cfg=cfg,
+                                 width=found.get("width")), label) == "ok"
     if mode == "dual" and "grasp_a" in found:
-        return bool(run_dual_trial(obj, np.array(found["grasp_a"]), np.array(found["grasp_b"]), g,
-                                   seed=sim_seed, cfg=cfg, widths=found.get("widths")).success)
+        return judge_verdict(run_dual_trial(obj, np.array(found["grasp_a"]), np.array(found["grasp_b"]), g,
+                                      seed=sim_seed, cfg=cfg, widths=found.get("widths")), label) == "ok"
     return False
 
 

@@ -72,12 +72,15 @@ Parse and grounding run once per trial and every method gets the same scene, par
   filter; the planner's IK re-selection then walks down each arm's list).
 
 Per trial and method: ``success`` (GSR, part-constrained as in the paper: the object lifted and
-held through the shake WITH every gripper's two fingers on the requested part; a trial where
-nothing was planned counts as a failure), ``lifted`` (held, wherever the fingers are),
-``cfr`` (FCL: the open gripper(s) at the executed pose free of the target mesh and the table;
-dual: both, and the grippers apart), ``part_hit`` (closing on the mesh, both fingers of every
-gripper on the requested part), and the stage that failed (parse, ground, generate, select, ik,
-sim:<reason>, off_part: held but not by the part). CFR and part hit are rates over all trials (not planned = 0).
+held through the shake AND held by the requested part: the judge's part rule,
+``physics.mujoco_trial.held_by_part``, the part carrying at least half of each finger's squeeze
+in the physics; a trial where nothing was planned counts as a failure), ``lifted`` (held,
+wherever the fingers are), ``cfr`` (FCL: the open gripper(s) at the executed pose free of the
+target mesh and the table; dual: both, and the grippers apart), ``part_force`` (that part
+rule), ``part_hit`` (the rule of sessions 1-20, a diagnostic now: closing rays from the open jaw
+on the mesh, both fingers of every gripper on the requested part), and the stage that failed
+(parse, ground, generate, select, ik, sim:<reason>, off_part: held but not by the part). CFR and
+the part rates are over all trials (not planned = 0).
 """
 from __future__ import annotations
 
@@ -121,15 +124,23 @@ def methods_for(mode: str) -> tuple[str, ...]:
     return SINGLE_METHODS + baselines_available() if mode == "single" else DUAL_METHODS
 
 
+#: What decides "by the part" in ``success`` (docs/judge.md, "The part rule"); recorded in
+#: every result file (sessions 1-20 judged by the ray grid, ``part_hit``).
+PART_RULE = "squeeze_force_share_0.5"
+
+
 @dataclass
 class Outcome:
-    success: bool = False        # lifted and held in the MuJoCo trial WITH every gripper on the part
+    success: bool = False        # lifted and held in the MuJoCo trial AND held by the part (part_force)
     lifted: bool = False         # lifted and held, wherever the fingers are
     cfr: bool = False
+    # the judge's part rule: the requested part carried at least half of every finger's
+    # normal force at the end of the squeeze (physics.mujoco_trial.held_by_part)
+    part_force: bool = False
+    # diagnostics, not the success rule: part_hit, the rule of sessions 1-20 (a 4 x 4 ray grid
+    # per pad from the open jaw on the mesh, both fingers of every gripper on the part);
+    # part_contact, every finger touches the part at all in the physics (finger_parts)
     part_hit: bool = False
-    # diagnostic, not the success rule: every finger of every gripper touches the requested
-    # part in the physics at the end of the squeeze (the judge's finger_parts); part_hit is the
-    # rule's 4 x 4 ray grid from the open jaw (docs/judge.md, "Open question")
     part_contact: bool = False
     stage: str = "ok"            # where it failed ("ok" on success)
     plan_s: float = 0.0
@@ -319,16 +330,17 @@ def fps_knn_regions(points: np.ndarray, k: int = 64, seed: int = 0) -> list[np.n
 
 
 # ------------------------------------------------------------------------- execution
-def _execute(scene, grasps, part_name) -> tuple[bool, bool, str, bool]:
-    """(cfr, part_hit, sim reason, part_contact) of the executed grasp(s) in the target's object
-    frame: each jaw pre-shaped to the plan's grasp width (the opening the plan commands before
-    closing), checked for collision at that opening and run in the judge with it.
-    ``part_contact``: every finger touched the part (the whole object when none is named) in
-    the physics at the end of the squeeze."""
+def _execute(scene, grasps, part_name) -> tuple[bool, bool, str, bool, bool]:
+    """(cfr, part_hit, sim reason, part_contact, part_force) of the executed grasp(s) in the
+    target's object frame: each jaw pre-shaped to the plan's grasp width (the opening the plan
+    commands before closing), checked for collision at that opening and run in the judge with
+    it. ``part_force``: the judge's part rule (the part, the whole object when none is named,
+    carried at least half of every finger's squeeze); ``part_contact``: every finger touched
+    the part in the physics at the end of the squeeze."""
     from ..grasping.collision import check_collision_batch, gripper_gripper_collision, object_bvh
     from ..grasping.contacts import close_fingers_batch, part_hit
     from ..grasping.mesh import mesh_from_object
-    from ..physics.mujoco_trial import run_dual_trial, run_trial
+    from ..physics.mujoco_trial import held_by_part
     g = _CTX["gripper"]
     obj, P, W = _in_object_frame(scene, grasps)
     mesh = mesh_from_object(obj)
@@ -345,7 +357,7 @@ def _execute(scene, grasps, part_name) -> tuple[bool, bool, str, bool]:
     hands = [r.finger_parts] if len(P) == 1 else list(r.finger_parts)
     want = obj.part_names.index(part_name) if part_name in obj.part_names else None
     touch = all(len(f) > 0 and (want is None or want in f) for h in hands for f in h) if hands else False
-    return bool(cfr), bool(hit), r.reason, bool(touch)
+    return bool(cfr), bool(hit), r.reason, bool(touch), bool(held_by_part(r, want))
 
 
 def _in_object_frame(scene, grasps):
@@ -367,9 +379,13 @@ def _sim_result(scene, P, W, cfg=None):
             else run_dual_trial(obj, P[0], P[1], g, seed=seed, widths=W, cfg=cfg))
 
 
-def _sim_reason(scene, P, W, cfg=None) -> str:
-    """The judge's outcome (reason) of :func:`_sim_result`."""
-    return _sim_result(scene, P, W, cfg).reason
+def _sim_judged(scene, P, W, part_name: str, cfg=None) -> str:
+    """The judge's verdict on :func:`_sim_result`: its reason, ``off_part`` when it held but not
+    by ``part_name`` (the part rule; '' = the whole object)."""
+    from .oracle import judge_verdict
+    obj = scene.objects[0]
+    return judge_verdict(_sim_result(scene, P, W, cfg), obj.part_names.index(part_name) if part_name in obj.part_names
+                   else None)
 
 
 def world_variations() -> dict:
@@ -460,9 +476,10 @@ def run_method(m: str, base, memo: dict, scene, frame, seed: int, text: str):
         o.stage = res.failed_stage
         return res, o
     part_name = (res.parsed.parts[0] if res.parsed.parts else None) or ""
-    o.cfr, o.part_hit, reason, o.part_contact = _execute(scene, [(g.pose, g.width) for g in res.grasps], part_name)
+    o.cfr, o.part_hit, reason, o.part_contact, o.part_force = _execute(scene, [(g.pose, g.width) for g in res.grasps],
+                                                                       part_name)
     o.lifted = reason == "ok"
-    o.success = o.lifted and o.part_hit
+    o.success = o.lifted and o.part_force
     o.stage = "ok" if o.success else ("off_part" if o.lifted else f"sim:{reason}")
     return res, o
 
@@ -491,10 +508,10 @@ def _trial(task) -> dict:
                        perceive_s=round(sum(t for s, t in res.timings if s in ("parse", "ground")), 3))
         out[m] = o.__dict__
         if m == "ours":      # the same plan in the sensitivity table's worlds
-            ok = res.ok and o.part_hit
-            if ok:
+            if res.ok:
                 _, P, W = _in_object_frame(scene, [(g.pose, g.width) for g in res.grasps])
-            out["ours_worlds"] = {k: bool(ok and _sim_reason(scene, P, W, cfg) == "ok")
+                part_name = (res.parsed.parts[0] if res.parsed.parts else None) or ""
+            out["ours_worlds"] = {k: bool(res.ok and _sim_judged(scene, P, W, part_name, cfg) == "ok")
                                   for k, cfg in world_variations().items()}
     if len(task) <= 3 or task[4]:
         out["oracle"] = _oracle(scene, mode, category, text)
@@ -512,7 +529,7 @@ def _oracle(scene, mode: str, category: str, text: str) -> dict:
     # the found grasp (pair) in the sensitivity table's worlds: a lower bound of the ceiling there
     worlds = {k: bool(r["success"]) and rerun_found(scene, mode, r, cfg) for k, cfg in world_variations().items()}
     return {"success": bool(r["success"]), "part": part, "reason": r["reason"], "wall_s": r["wall_s"],
-            "level": r["level"], "trials": int(r["trials"]), "worlds": worlds}
+            "level": r["level"], "trials": int(r["trials"]), "worlds": worlds, "part_rule": PART_RULE}
 
 
 # ------------------------------------------------------------------------- the run
@@ -557,13 +574,12 @@ def summarise(trials: list[dict], single_methods=None, dual_methods=None) -> dic
         out[f"{mode}_trials"] = len(rows)
         per_obj: dict = {}
         for m in methods:
-            for key in ("success", "lifted", "cfr", "part_hit"):
+            for key in ("success", "lifted", "cfr", "part_force", "part_hit", "part_contact"):
                 name = "gsr" if key == "success" else key
                 out[f"{mode}_{name}_{m}"] = round(float(np.mean([t[m][key] for t in rows])), 3)
-            if all("part_contact" in t[m] for t in rows):   # the diagnostic (Outcome.part_contact)
-                out[f"{mode}_part_contact_{m}"] = round(float(np.mean([t[m]["part_contact"] for t in rows])), 3)
-                out[f"{mode}_gsr_by_part_contact_{m}"] = round(float(np.mean(
-                    [t[m]["lifted"] and t[m]["part_contact"] for t in rows])), 3)
+            # the success rule of sessions 1-20 (the ray grid) on the same trials
+            out[f"{mode}_gsr_by_part_rays_{m}"] = round(float(np.mean(
+                [t[m]["lifted"] and t[m]["part_hit"] for t in rows])), 3)
             planned = [t[m] for t in rows if not t[m]["stage"] in ("parse", "ground", "generate", "select", "ik")]
             out[f"{mode}_cfr_executed_{m}"] = round(float(np.mean([p["cfr"] for p in planned])), 3) if planned else None
             stages: dict = {}
@@ -578,7 +594,10 @@ def summarise(trials: list[dict], single_methods=None, dual_methods=None) -> dic
                         "gsr": round(float(np.mean([x["success"] for x in r])), 3),
                         "lifted": round(float(np.mean([x["lifted"] for x in r])), 3),
                         "cfr": round(float(np.mean([x["cfr"] for x in r])), 3),
-                        "part_hit": round(float(np.mean([x["part_hit"] for x in r])), 3), "n": len(r)}
+                        "part_force": round(float(np.mean([x["part_force"] for x in r])), 3),
+                        "part_hit": round(float(np.mean([x["part_hit"] for x in r])), 3),
+                        "gsr_by_part_rays": round(float(np.mean([x["lifted"] and x["part_hit"] for x in r])), 3),
+                        "n": len(r)}
         if all("oracle" in t for t in rows):
             oracle = {c: float(np.mean([t["oracle"]["success"] for t in rows if t["category"] == c]))
                       for c in cats if any(t["category"] == c for t in rows)}
@@ -613,6 +632,7 @@ def summarise(trials: list[dict], single_methods=None, dual_methods=None) -> dic
                         [t["oracle"]["worlds"][k] for t in rows if t["category"] == c])), 3)
         out[f"{mode}_per_object"] = per_obj
         out[f"{mode}_parse_correct"] = round(float(np.mean([t["parsed_object"] == t["category"] for t in rows])), 3)
+    out["part_rule"] = PART_RULE
     out["goal_single_gsr"], out["goal_dual_gsr"], out["goal_cfr"] = 0.90, 0.85, 0.97
     out["paper_real_robot_gsr_single"], out["paper_real_robot_gsr_dual"] = 0.876, 0.767
     return out
@@ -664,6 +684,10 @@ def kept_rows(path, modes=("single",)) -> tuple[list[dict], dict]:
         raise ValueError(f"{path} is not a full run of `bench paper` (dual rows {len(dual)}, oracles "
                          f"{len(need & set(oracle))} of {len(need)}): run it without --single-only / "
                          "--keep-oracle first")
+    stale = sum(oracle[k].get("part_rule") != PART_RULE for k in need)
+    if stale:
+        raise ValueError(f"{path}: {stale} oracles were judged by another part rule than {PART_RULE!r}: "
+                         "run the full bench (without --single-only / --keep-oracle) first")
     return dual, oracle
 
 
@@ -719,8 +743,8 @@ def run(quick: bool = False, workers: int | None = None, trials: int | None = No
 
 def markdown_tables(summary: dict) -> str:
     """The per-object tables of a `bench paper` summary as Markdown (docs/paper_benchmark.md):
-    GSR / CFR / part hit (ratio to the oracle) per method, the stage counts, and the sensitivity
-    worlds of ours and the oracle."""
+    GSR / CFR / held by the part (ratio to the oracle) per method, the stage counts, and the
+    sensitivity worlds of ours and the oracle."""
     lines = []
     for mode, methods in (("single", SINGLE_METHODS + SINGLE_ABLATIONS + BASELINES),
                           ("dual", DUAL_METHODS + DUAL_ABLATIONS)):
@@ -728,12 +752,13 @@ def markdown_tables(summary: dict) -> str:
         if not per:
             continue
         methods = [m for m in methods if f"{mode}_gsr_{m}" in summary]
-        lines += [f"{mode} ({summary[f'{mode}_trials']} trials): GSR / CFR / part hit (ratio of GSR to the oracle)", "",
+        lines += [f"{mode} ({summary[f'{mode}_trials']} trials): GSR / CFR / held by the part (the part rule; "
+                  "ratio of GSR to the oracle)", "",
                   "| object | oracle | " + " | ".join(methods) + " |", "|---" * (len(methods) + 2) + "|"]
 
         def cell(d):
             r = d.get("ratio_to_oracle")
-            return f"{d['gsr']:.2f} / {d['cfr']:.2f} / {d['part_hit']:.2f}" + (f" ({r:.2f})" if r is not None else "")
+            return f"{d['gsr']:.2f} / {d['cfr']:.2f} / {d['part_force']:.2f}" + (f" ({r:.2f})" if r is not None else "")
         for c, row in per.items():
             o = summary.get(f"oracle_{mode}_{c}")
             lines.append(f"| {c} | {'' if o is None else f'{o:.2f}'} | " + " | ".join(cell(row[m]) for m in methods) + " |")

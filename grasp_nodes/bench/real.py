@@ -229,7 +229,7 @@ def _group(rows: list[dict]) -> dict:
            "segmented": _mean(r["segmented"] for r in rows), "part_iou": _iou(rows),
            "ground_on_target": _mean(r["ground_on_target"] for r in rows)}
     for m in METHODS:
-        out[m] = {k: s[f"{mode}_{k}_{m}"] for k in ("gsr", "cfr", "part_hit", "lifted", "stages")}
+        out[m] = {k: s[f"{mode}_{k}_{m}"] for k in ("gsr", "cfr", "part_force", "part_hit", "lifted", "stages")}
     out["oracle"] = _mean(r["oracle"]["success"] for r in rows if "oracle" in r)
     return out
 
@@ -256,7 +256,7 @@ def summarise(rows: list[dict]) -> dict:
     for mode in ("single", "dual"):
         out[f"real_{mode}_scenes"] = s.get(f"{mode}_trials", 0)
         for m in METHODS:
-            for k in ("gsr", "cfr", "part_hit", "lifted", "cfr_executed", "stages", "plan_median_s"):
+            for k in ("gsr", "cfr", "part_force", "part_hit", "gsr_by_part_rays", "lifted", "cfr_executed", "stages", "plan_median_s"):
                 out[f"real_{mode}_{k}_{m}"] = s.get(f"{mode}_{k}_{m}")
         # the judge's ceiling on the same scenes (bench.oracle), and each method's share of it
         mine = [r for r in rows if r["mode"] == mode and "oracle" in r]

@@ -61,7 +61,7 @@ from ..grasping.mesh import mesh_from_object
 __all__ = ["TrialConfig", "TrialResult", "TrialModel", "build_trial_model", "run_trial",
            "run_trials", "DualTrialResult", "DualTrialModel", "build_dual_trial_model",
            "run_dual_trial", "build_mjcf", "REASONS", "pulse", "shake_peaks",
-           "sensitivity_configs"]
+           "sensitivity_configs", "held_by_part", "PART_FORCE_SHARE"]
 
 #: Outcome codes (stable: stored as int8 in datasets).
 REASONS = ("ok", "no_contact", "one_finger", "dropped", "slipped", "unstable", "not_simulated")
@@ -129,6 +129,9 @@ class TrialResult:
     # the object's part labels (indices into its part_names) each finger (positive, negative)
     # touches in the physics at the end of the squeeze, the moment of the grasp (empty: none)
     finger_parts: tuple = ((), ())
+    # at the same moment, per finger: ((part label, normal force N), ...) of its contacts with
+    # the object, by label (-1: a piece without one); what :func:`held_by_part` reads
+    finger_part_forces: tuple = ((), ())
 
     @property
     def reason_code(self) -> int:
@@ -148,10 +151,38 @@ class DualTrialResult:
     start_penetration_m: float = 0.0   # deepest contact of either gripper at the start
     rot_drift_rad: float = 0.0         # object rotation in hand a's frame, rad
     finger_parts: tuple = ()           # per hand (a, b), as TrialResult.finger_parts
+    finger_part_forces: tuple = ()     # per hand (a, b), as TrialResult.finger_part_forces
 
     @property
     def reason_code(self) -> int:
         return REASONS.index(self.reason)
+
+
+#: The part rule's share: a finger holds by a part when that part carries at least this share of
+#: the finger's squeeze (the normal force of its contacts at the end of the squeeze). A protocol
+#: choice, not a physical parameter: "by its handle" read as "the handle is what it presses on".
+PART_FORCE_SHARE = 0.5
+
+
+def held_by_part(result, label: int | None) -> bool:
+    """The judge's part rule (docs/judge.md, "The part rule"): every finger of every hand of
+    ``result`` (a :class:`TrialResult` or :class:`DualTrialResult`) pressed on the object at the
+    end of the squeeze, and, with ``label`` (a part index of the object; None = the whole
+    object), that part carried at least :data:`PART_FORCE_SHARE` of each finger's normal force."""
+    hands = result.finger_part_forces
+    hands = [hands] if isinstance(result, TrialResult) else list(hands)
+    if not hands:
+        return False
+    for h in hands:
+        if len(h) != 2:
+            return False
+        for finger in h:
+            total = sum(f for _, f in finger)
+            if not total > 0:
+                return False
+            if label is not None and sum(f for lab, f in finger if lab == label) < PART_FORCE_SHARE * total:
+                return False
+    return True
 
 
 def _fmt(a) -> str:
@@ -448,10 +479,12 @@ class _TrialScene:
         self._pen0 = 0.0
         self.geom_part: dict = {}       # object geom id -> part label (set by _compile)
         self._squeeze_parts: list = [((), ()) for _ in self.hands]
+        self._squeeze_forces: list = [((), ()) for _ in self.hands]
 
     # ---------------------------------------------------------------------------------
     def _finger_object_contacts(self):
-        """(hand index, finger 0 | 1, object geom) of every current finger-object contact."""
+        """(contact index, hand index, finger 0 | 1, object geom) of every current finger-object
+        contact."""
         d = self.data
         for i in range(d.ncon):
             c = d.contact[i]
@@ -461,22 +494,34 @@ class _TrialScene:
                 for n, h in enumerate(self.hands):
                     for k in (0, 1):
                         if other in h.finger_geoms[k]:
-                            yield n, k, obj
+                            yield i, n, k, obj
 
     def hand_contacts(self) -> list[tuple[bool, bool]]:
         """Per hand, whether its (positive, negative) finger touches the object."""
         touch = [[False, False] for _ in self.hands]
-        for n, k, _ in self._finger_object_contacts():
+        for _, n, k, _ in self._finger_object_contacts():
             touch[n][k] = True
         return [(t[0], t[1]) for t in touch]
 
     def finger_parts(self) -> list[tuple[tuple, tuple]]:
         """Per hand, the part labels its (positive, negative) finger touches now (sorted)."""
         parts = [[set(), set()] for _ in self.hands]
-        for n, k, obj in self._finger_object_contacts():
+        for _, n, k, obj in self._finger_object_contacts():
             if obj in self.geom_part:
                 parts[n][k].add(self.geom_part[obj])
         return [(tuple(sorted(p[0])), tuple(sorted(p[1]))) for p in parts]
+
+    def finger_part_forces(self) -> list[tuple[tuple, tuple]]:
+        """Per hand, per (positive, negative) finger: ((part label, normal force N), ...), the
+        normal forces of its contacts with the object now summed by the touched piece's label
+        (-1 for a piece without one), sorted by label."""
+        f = [[{}, {}] for _ in self.hands]
+        w = np.zeros(6)
+        for i, n, k, obj in self._finger_object_contacts():
+            mujoco.mj_contactForce(self.model, self.data, i, w)
+            lab = int(self.geom_part.get(obj, -1))
+            f[n][k][lab] = f[n][k].get(lab, 0.0) + abs(float(w[0]))     # w[0]: along the contact normal
+        return [tuple(tuple(sorted((lab, round(v, 4)) for lab, v in fk.items())) for fk in h) for h in f]
 
     def gripper_penetration(self) -> float:
         """Deepest penetration (m, >= 0) of any gripper geom into the object or the table."""
@@ -553,6 +598,7 @@ class _TrialScene:
         rot_axis /= max(np.linalg.norm(rot_axis), 1e-9)
         mujoco.mj_resetData(m, d)
         self._squeeze_parts = [((), ()) for _ in self.hands]
+        self._squeeze_forces = [((), ()) for _ in self.hands]
         Rs = [np.asarray(T, float)[:3, :3].copy() for T in poses]
         P0 = np.array([np.asarray(T, float)[:3, 3] for T in poses])
         qs = [_mat2quat(R) for R in Rs]
@@ -587,6 +633,7 @@ class _TrialScene:
         if not np.all(np.isfinite(d.qpos)):
             return "unstable", none, math.inf, math.inf, 0.0
         self._squeeze_parts = self.finger_parts()
+        self._squeeze_forces = self.finger_part_forces()
         if not any(any(t) for t in self.hand_contacts()):
             return "no_contact", none, math.inf, math.inf, 0.0
         ref = [self.object_pose_in_hand(k) for k in range(len(self.hands))]
@@ -679,7 +726,7 @@ class TrialModel(_TrialScene):
         T = check_pose(T_obj_grasp, "T_obj_grasp")
         reason, touches, drift, rot, lift = self._simulate([T], seed, [width])
         return TrialResult(reason == "ok", all(touches[0]), drift, reason, lift, self._pen0, rot,
-                           self._squeeze_parts[0])
+                           self._squeeze_parts[0], self._squeeze_forces[0])
 
 
 @dataclass
@@ -694,7 +741,7 @@ class DualTrialModel(_TrialScene):
         Tb = check_pose(T_obj_grasp_b, "T_obj_grasp_b")
         reason, touches, drift, rot, lift = self._simulate([Ta, Tb], seed, widths)
         return DualTrialResult(reason == "ok", reason, all(touches[0]), all(touches[1]), drift,
-                               lift, self._pen0, rot, tuple(self._squeeze_parts))
+                               lift, self._pen0, rot, tuple(self._squeeze_parts), tuple(self._squeeze_forces))
 
 
 def _compile(obj, gripper: GripperModel, cfg: TrialConfig | None, cls):

@@ -31,7 +31,7 @@ def _row(mode, cat, stages: dict):
         st = stages.get(m, "ok")
         ok = st == "ok"
         r[m] = {"success": ok, "lifted": ok or st == "off_part", "cfr": st not in ("ground", "ik"),
-                "part_hit": ok, "stage": st, "plan_s": 1.0}
+                "part_force": ok, "part_hit": ok, "part_contact": ok, "stage": st, "plan_s": 1.0}
     return r
 
 
@@ -48,25 +48,26 @@ def test_summary_rates_stages_and_tables():
     assert s["single_cfr_ours_gt"] == round(2 / 3, 3)
     # CFR over executed trials only leaves out the ones that planned nothing
     assert s["single_cfr_executed_unconstrained"] == 1.0
-    assert s["single_per_object"]["mug"]["ours"] == {"gsr": 0.5, "lifted": 1.0, "cfr": 1.0,
-                                                     "part_hit": 0.5, "n": 2}
+    assert s["single_per_object"]["mug"]["ours"] == {"gsr": 0.5, "lifted": 1.0, "cfr": 1.0, "part_force": 0.5,
+                                                     "part_hit": 0.5, "gsr_by_part_rays": 0.5, "n": 2}
+    assert s["part_rule"] == "squeeze_force_share_0.5"
     assert s["dual_gsr_ours"] == 1.0 and s["dual_gsr_fps_knn"] == 0.0
     assert s["goal_single_gsr"] == 0.9 and s["goal_dual_gsr"] == 0.85
     # a subset of methods (bench ablations) summarises only those
     sub = summarise(rows, ("ours", "ours_noreach"), ("ours",))
     assert "single_gsr_ours_noreach" in sub and "single_gsr_antipodal" not in sub and "dual_gsr_fps_knn" not in sub
-    # rows without the physical contact diagnostic give no such key; with it, the rate and the
-    # GSR the contact rule would give (lifted and every finger on the part in the physics)
-    assert "single_part_contact_ours" not in s
-    for r, touch in zip(rows[:3], (True, True, False)):
+    # the ray grid of sessions 1-20 beside the rule: the off_part mug of ``ours`` on the part
+    # by its rays, the knife's trials not
+    for r, rays in zip(rows[:3], (True, True, False)):
         for m in r:
             if isinstance(r[m], dict):
-                r[m]["part_contact"] = touch
+                r[m]["part_hit"] = rays
     s = summarise(rows)
+    assert s["single_gsr_ours"] == round(2 / 3, 3)                        # the rule: unchanged
+    assert s["single_part_hit_ours"] == round(2 / 3, 3)
+    assert s["single_gsr_by_part_rays_ours"] == round(2 / 3, 3)           # mug x2 by rays; knife not
+    assert s["single_gsr_by_part_rays_antipodal"] == 0.0                  # lifted only on the knife
     assert s["single_part_contact_ours"] == round(2 / 3, 3)
-    assert s["single_gsr_by_part_contact_ours"] == round(2 / 3, 3)     # the off_part mug touched the part
-    assert s["single_gsr_by_part_contact_antipodal"] == 0.0   # lifted only on the knife, which it did not touch
-    assert "dual_part_contact_ours" not in s
 
 
 def test_summary_reports_the_oracle_ceiling_and_each_methods_ratio_to_it():
@@ -152,15 +153,20 @@ def test_single_only_refresh_keeps_a_full_runs_dual_rows_and_oracles(tmp_path):
     """`bench paper --single-only`: the dual-arm rows and the single-arm oracles come from a
     full run's trials file; a file that is not one is refused with the reason."""
     import json
-    from grasp_nodes.bench.paper import DUAL, SINGLE, kept_rows, scene_seed
-    rows = [{"mode": "single", "category": c, "seed": scene_seed(c, i), "oracle": {"success": i % 2 == 0}}
-            for c in SINGLE for i in range(30)]
+    from grasp_nodes.bench.paper import DUAL, PART_RULE, SINGLE, kept_rows, scene_seed
+    rows = [{"mode": "single", "category": c, "seed": scene_seed(c, i),
+             "oracle": {"success": i % 2 == 0, "part_rule": PART_RULE}} for c in SINGLE for i in range(30)]
     rows += [{"mode": "dual", "category": c, "seed": scene_seed(c, i), "ours": {}} for c in DUAL for i in range(30)]
     p = tmp_path / "paper_trials.json"
     p.write_text(json.dumps(rows))
     dual, oracle = kept_rows(p)
     assert len(dual) == 30 * len(DUAL) and all(r["mode"] == "dual" for r in dual)
-    assert oracle[("mug", scene_seed("mug", 2))] == {"success": True}
+    assert oracle[("mug", scene_seed("mug", 2))] == {"success": True, "part_rule": PART_RULE}
+    # an oracle judged by another part rule (the ray grid of sessions 1-20) is not kept
+    p.write_text(json.dumps([{**r, "oracle": {"success": True}} if r["mode"] == "single" else r for r in rows]))
+    with pytest.raises(ValueError, match="another part rule"):
+        kept_rows(p)
+    p.write_text(json.dumps(rows))
     p.write_text(json.dumps(rows[:-1]))                      # a dual row short: not a full run
     with pytest.raises(ValueError, match="not a full run"):
         kept_rows(p)
@@ -172,7 +178,7 @@ def test_single_only_refresh_keeps_a_full_runs_dual_rows_and_oracles(tmp_path):
     p.write_text(json.dumps(rows[:-1] + [{**rows[-1], "oracle": {"success": False}}]))
     with pytest.raises(ValueError, match="oracles 211 of 330"):
         kept_rows(p, ("single", "dual"))
-    full = [{**r, "oracle": r.get("oracle", {"success": True, "k": r["seed"]})} for r in rows]
+    full = [{**r, "oracle": r.get("oracle", {"success": True, "k": r["seed"], "part_rule": PART_RULE})} for r in rows]
     p.write_text(json.dumps(full))
     _, both = kept_rows(p, ("single", "dual"))
     assert len(both) == 30 * (len(SINGLE) + len(DUAL)) and both[("pot", scene_seed("pot", 3))]["k"] == scene_seed("pot", 3)

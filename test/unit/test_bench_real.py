@@ -175,8 +175,8 @@ def test_seeds_are_disjoint_from_bench_paper():
 
 def _o(stage, cfr=False, part_hit=False, plan_s=1.0):
     ok = stage == "ok"
-    return {"success": ok, "lifted": ok or stage == "off_part", "cfr": cfr or ok, "part_hit": part_hit or ok,
-            "stage": stage, "plan_s": plan_s, "message": ""}
+    return {"success": ok, "lifted": ok or stage == "off_part", "cfr": cfr or ok, "part_force": ok,
+            "part_hit": part_hit or ok, "part_contact": part_hit or ok, "stage": stage, "plan_s": plan_s, "message": ""}
 
 
 def _row(mesh, cat, mode, pred, inter, union, ours, gt, on_target=1.0, oracle=True):

@@ -40,6 +40,43 @@ def test_dual_arm_weight_splits(gripper):
     assert r["dual_below_held"] and not r["dual_above_held"], r
 
 
+def test_the_part_rule_follows_what_the_fingers_press_on(gripper):
+    """On the rail object: the judge's part rule (force share) says "by the handle" exactly where
+    both fingers close on the rail by the geometry; the ray grid of sessions 1-20 misses the
+    pinch 12 mm off the rail's centre, which the compliant hand centres on the rail, and a
+    centred pinch on a rail thinner than its row spacing."""
+    r = judge.case_part_rule(gripper)
+    for name, (_, _, truth) in judge.PART_RULE_CASES.items():
+        assert r[f"part_rule_{name}_force"] == (truth == "handle"), (name, r)
+    assert r["part_rule_offset_finger_parts"] == [["handle"], ["handle"]], r
+    assert not r["part_rule_offset_rays"] and r["part_rule_centred_rays"], r
+    # a 10 mm tall rail lies between the grid's rows: the rays miss even the centred pinch
+    assert r["part_rule_thin_force"] and not r["part_rule_thin_rays"], r
+    assert r["part_rule_force_agrees"] == "5/5"
+    assert "body" in sum(r["part_rule_straddle_finger_parts"], []), r
+    assert min(r["part_rule_centred_handle_share"]) == 1.0 and max(r["part_rule_wall_handle_share"]) == 0.0, r
+
+
+def test_held_by_part_reads_every_finger_of_every_hand():
+    from grasp_nodes.physics.mujoco_trial import DualTrialResult, TrialResult, held_by_part
+
+    def single(a, b):
+        return TrialResult(True, True, 0.0, "ok", finger_part_forces=(a, b))
+    on = ((1, 9.0), (0, 1.0))
+    assert held_by_part(single(on, ((1, 5.0),)), 1)
+    assert not held_by_part(single(on, ((1, 4.9), (0, 5.1))), 1)      # the body carries the larger share
+    assert held_by_part(single(on, ((1, 5.0), (0, 5.0))), 1)           # half counts
+    assert not held_by_part(single(on, ()), 1) and not held_by_part(single(on, ()), None)   # a finger on nothing
+    assert held_by_part(single(((0, 1.0),), ((2, 1.0),)), None)        # the whole object: any part
+    assert not held_by_part(single(((1, 0.0),), ((1, 0.0),)), 1)       # touching without force
+
+    def dual(*hands):
+        return DualTrialResult(True, "ok", True, True, 0.0, finger_part_forces=hands)
+    assert held_by_part(dual((on, on), (on, on)), 1)
+    assert not held_by_part(dual((on, on), (on, ((0, 2.0),))), 1)
+    assert not held_by_part(dual(), 1)
+
+
 def test_table_contact_takes_the_table_friction(gripper):
     # a box launched along the table slides v0^2 / (2 mu_table g): 32 mm at mu 0.4; with the
     # larger of the two coefficients (the object's 1.0) it would stop after 13 mm
