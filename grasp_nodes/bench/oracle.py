@@ -121,7 +121,7 @@ def oracle_scene(scene, mode: str, part_name: str, budget: int = SEARCH_LADDER[0
     random permutation breaks ties). Returns a flat dict; on success ``grasp`` (single) or
     ``grasp_a`` / ``grasp_b`` (dual, left / right arm) hold the object-frame poses found."""
     from ..grasping.collision import gripper_gripper_collision
-    from ..physics.mujoco_trial import run_dual_trial, run_trial
+    from ..physics.mujoco_trial import judge_verdict, run_dual_trial, run_trial
     if mode not in ("single", "dual"):
         raise ValueError(f"mode must be 'single' or 'dual', got {mode!r}")
     g = _ctx()["gripper"]
@@ -246,21 +246,12 @@ def run(quick: bool = False, trials: int | None = None, log=print, categories=No
     return out
 
 
-def judge_verdict(r, label) -> str:
-    """The judge's verdict on a trial result: its physics reason, and ``off_part`` when it held
-    but not by part ``label`` (the part rule, ``physics.mujoco_trial.held_by_part``)."""
-    from ..physics.mujoco_trial import held_by_part
-    if not r.success:
-        return r.reason
-    return "ok" if held_by_part(r, label) else "off_part"
-
-
 def rerun_found(scene, mode: str, found: dict, cfg) -> bool:
     """Whether the grasp (pair) an :func:`oracle_scene` result holds (``grasp`` / ``width`` or
     ``grasp_a`` / ``grasp_b`` / ``widths``) succeeds on the scene's target in the judge with
     ``cfg``, at the scene's trial seed, held by its part (``part_label``); False when the
     result holds none."""
-    from ..physics.mujoco_trial import run_dual_trial, run_trial
+    from ..physics.mujoco_trial import judge_verdict, run_dual_trial, run_trial
     g = _ctx()["gripper"]
     obj = scene.objects[0]
     sim_seed = int(scene.seed) % 100000

@@ -355,9 +355,18 @@ def _execute(scene, grasps, part_name) -> tuple[bool, bool, str, bool, bool]:
         hit = all(c.both for c in contacts)
     r = _sim_result(scene, P, W)
     hands = [r.finger_parts] if len(P) == 1 else list(r.finger_parts)
-    want = obj.part_names.index(part_name) if part_name in obj.part_names else None
+    want = _part_index(obj, part_name)
     touch = all(len(f) > 0 and (want is None or want in f) for h in hands for f in h) if hands else False
     return bool(cfr), bool(hit), r.reason, bool(touch), bool(held_by_part(r, want))
+
+
+def _part_index(obj, part_name: str) -> int | None:
+    """The label the part rule asks of ``obj`` for the parsed part name: None for the whole
+    object (no part named); for a part the object lacks, a label none of its pieces carries, so
+    that no grasp holds by it (a wrong parse is not judged against the whole object)."""
+    if not part_name:
+        return None
+    return obj.part_names.index(part_name) if part_name in obj.part_names else len(obj.part_names)
 
 
 def _in_object_frame(scene, grasps):
@@ -382,10 +391,8 @@ def _sim_result(scene, P, W, cfg=None):
 def _sim_judged(scene, P, W, part_name: str, cfg=None) -> str:
     """The judge's verdict on :func:`_sim_result`: its reason, ``off_part`` when it held but not
     by ``part_name`` (the part rule; '' = the whole object)."""
-    from .oracle import judge_verdict
-    obj = scene.objects[0]
-    return judge_verdict(_sim_result(scene, P, W, cfg), obj.part_names.index(part_name) if part_name in obj.part_names
-                   else None)
+    from ..physics.mujoco_trial import judge_verdict
+    return judge_verdict(_sim_result(scene, P, W, cfg), _part_index(scene.objects[0], part_name))
 
 
 def world_variations() -> dict:

@@ -61,7 +61,7 @@ from ..grasping.mesh import mesh_from_object
 __all__ = ["TrialConfig", "TrialResult", "TrialModel", "build_trial_model", "run_trial",
            "run_trials", "DualTrialResult", "DualTrialModel", "build_dual_trial_model",
            "run_dual_trial", "build_mjcf", "REASONS", "pulse", "shake_peaks",
-           "sensitivity_configs", "held_by_part", "PART_FORCE_SHARE"]
+           "sensitivity_configs", "held_by_part", "judge_verdict", "PART_FORCE_SHARE"]
 
 #: Outcome codes (stable: stored as int8 in datasets).
 REASONS = ("ok", "no_contact", "one_finger", "dropped", "slipped", "unstable", "not_simulated")
@@ -184,6 +184,14 @@ def held_by_part(result, label: int | None) -> bool:
                 return False
     return True
 
+
+
+def judge_verdict(result, label: int | None) -> str:
+    """The judge's verdict on a trial result: its physics reason when it did not hold, else
+    ``ok`` when :func:`held_by_part` (``label``) and ``off_part`` when not."""
+    if not result.success:
+        return result.reason
+    return "ok" if held_by_part(result, label) else "off_part"
 
 def _fmt(a) -> str:
     return " ".join(f"{float(x):.9g}" for x in np.ravel(a))

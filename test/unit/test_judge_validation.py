@@ -77,6 +77,22 @@ def test_held_by_part_reads_every_finger_of_every_hand():
     assert not held_by_part(dual(), 1)
 
 
+
+def test_verdict_and_the_part_label_of_a_parse():
+    from grasp_nodes.bench.paper import _part_index
+    from grasp_nodes.objects import make_object
+    from grasp_nodes.physics.mujoco_trial import TrialResult, judge_verdict
+    on = ((1, 9.0), (0, 1.0))
+    assert judge_verdict(TrialResult(True, True, 0.0, "ok", finger_part_forces=(on, on)), 1) == "ok"
+    assert judge_verdict(TrialResult(True, True, 0.0, "ok", finger_part_forces=(on, on)), 0) == "off_part"
+    assert judge_verdict(TrialResult(False, False, 0.0, "dropped", finger_part_forces=(on, on)), 1) == "dropped"
+    mug = make_object("mug", seed=0)
+    assert _part_index(mug, "") is None and _part_index(mug, "handle") == mug.part_names.index("handle")
+    # a part the object lacks (a wrong parse) is carried by none of its pieces: never held by it
+    lacking = _part_index(mug, "blade")
+    assert lacking not in range(len(mug.part_names)) and lacking != -1
+    assert judge_verdict(TrialResult(True, True, 0.0, "ok", finger_part_forces=(on, on)), lacking) == "off_part"
+
 def test_table_contact_takes_the_table_friction(gripper):
     # a box launched along the table slides v0^2 / (2 mu_table g): 32 mm at mu 0.4; with the
     # larger of the two coefficients (the object's 1.0) it would stop after 13 mm
