@@ -98,6 +98,11 @@ class TrialConfig:
     grip_force: float | None = None  # N per finger (the gripper's grip_force otherwise)
     friction: float | None = None    # sliding friction of pads and object (gripper.friction)
     mass_scale: float = 1.0          # object mass and inertia scale (COM unchanged)
+    # the approach (0: every hand placed at its grasp pose, as in sessions 1-22): each hand starts
+    # this far back along its approach axis, pre-shaped, and moves in a straight line to the grasp
+    # in approach_time (smoothstep), pushing whatever it meets, before the settle and the close
+    approach_distance: float = 0.0   # m; the planner's pre-grasp offset is 0.10 (config/cell.yaml)
+    approach_time: float = 0.45      # s; the lift's profile (0.10 m in 0.45 s)
 
     def validate(self) -> "TrialConfig":
         for k in ("timestep", "close_speed", "squeeze_time", "lift_height", "lift_time",
@@ -110,6 +115,10 @@ class TrialConfig:
             v = getattr(self, k)
             if v is not None and not (isinstance(v, (int, float)) and math.isfinite(v) and v > 0):
                 raise ValueError(f"TrialConfig.{k} must be None or a finite number > 0, got {v!r}")
+        if not (math.isfinite(self.approach_distance) and 0 <= self.approach_distance <= 0.5):
+            raise ValueError(f"TrialConfig.approach_distance must be in [0, 0.5] m, got {self.approach_distance!r}")
+        if not (math.isfinite(self.approach_time) and self.approach_time > 0):
+            raise ValueError(f"TrialConfig.approach_time must be > 0, got {self.approach_time!r}")
         if not (math.isfinite(self.mass_scale) and self.mass_scale > 0):
             raise ValueError(f"TrialConfig.mass_scale must be > 0, got {self.mass_scale!r}")
         if self.pad_solref[0] < 2 * self.timestep:
@@ -609,10 +618,12 @@ class _TrialScene:
         self._squeeze_forces = [((), ()) for _ in self.hands]
         Rs = [np.asarray(T, float)[:3, :3].copy() for T in poses]
         P0 = np.array([np.asarray(T, float)[:3, 3] for T in poses])
+        # with an approach, each hand starts back along its approach axis (grasp z)
+        start = P0 - cfg.approach_distance * np.array([R[:, 2] for R in Rs])
         qs = [_mat2quat(R) for R in Rs]
         mocap = [h.mocap for h in self.hands]
         d.qpos[self.q_obj:self.q_obj + 7] = [0, 0, 0, 1, 0, 0, 0]
-        for h, p, q, s in zip(self.hands, P0, qs, stroke):
+        for h, p, q, s in zip(self.hands, start, qs, stroke):
             d.qpos[h.q_free:h.q_free + 3] = p
             d.qpos[h.q_free + 3:h.q_free + 7] = q
             d.qpos[list(h.q_fingers)] = s
@@ -624,6 +635,11 @@ class _TrialScene:
         obj_z0 = float(d.xipos[self.b_obj][2])
         dt = cfg.timestep
 
+        if cfg.approach_distance > 0:       # the straight-line approach to the grasp poses
+            n_app = _steps(cfg.approach_time, dt)
+            for i in range(n_app):
+                d.mocap_pos[mocap] = start + (P0 - start) * _smooth((i + 1) / n_app)
+                mujoco.mj_step(m, d)
         # settle, then close: every hand's command ramps from its opening past fully closed
         # at close_speed (a pre-shaped jaw reaches the object sooner, at the same speed)
         mujoco.mj_step(m, d, _steps(cfg.settle_time, dt))
