@@ -275,22 +275,28 @@ def case_preshape(gripper) -> dict:
     """The jaw opens to the commanded width before the approach (Baxter SDK
     ``command_position``): a top-down pinch of :func:`fin_object`'s fin pre-shaped to 20 mm
     starts clear of the walls and holds; fully open, its finger links start inside the walls
-    (the trial reports the start penetration, the FCL check calls it a collision)."""
+    (placed at the grasp: the trial reports the start penetration, the FCL check calls it a
+    collision) or, approaching from the pre-grasp (the judge's protocol since session 22), land
+    on them (``preshape_{name}_approach_*``)."""
     from ..grasping.collision import check_collision_batch, object_bvh
     from ..grasping.mesh import mesh_from_object
-    from ..physics.mujoco_trial import build_trial_model
+    from ..physics.mujoco_trial import TrialConfig, build_trial_model
     obj = fin_object()
     T = grasp_pose([1, 0, 0], [0, 0, -1], [0, 0, 0.045])
+    placed = build_trial_model(obj, gripper, TrialConfig(approach_distance=0.0))
     tm = build_trial_model(obj, gripper)
     bvh = object_bvh(mesh_from_object(obj))
     out = {}
     for name, w in (("preshaped", 0.02), ("open", None)):
-        r = tm.run(T, 0, width=w)
+        r = placed.run(T, 0, width=w)
+        a = tm.run(T, 0, width=w)
         col = check_collision_batch(gripper, T[None], gripper.max_width if w is None else w, bvh,
                                     table_z=0.0, with_distance=False)[0][0]
         out.update({f"preshape_{name}_held": bool(r.success),
                     f"preshape_{name}_start_penetration_mm": round(1000 * r.start_penetration_m, 2),
-                    f"preshape_{name}_collision": bool(col)})
+                    f"preshape_{name}_collision": bool(col),
+                    f"preshape_{name}_approach_held": bool(a.success),
+                    f"preshape_{name}_approach_reason": a.reason})
     return out
 
 

@@ -98,11 +98,11 @@ class TrialConfig:
     grip_force: float | None = None  # N per finger (the gripper's grip_force otherwise)
     friction: float | None = None    # sliding friction of pads and object (gripper.friction)
     mass_scale: float = 1.0          # object mass and inertia scale (COM unchanged)
-    # the approach (0: every hand placed at its grasp pose, as in sessions 1-22): each hand starts
-    # this far back along its approach axis, pre-shaped, and moves in a straight line to the grasp
-    # in approach_time (smoothstep), pushing whatever it meets, before the settle and the close
-    approach_distance: float = 0.0   # m; the planner's pre-grasp offset is 0.10 (config/cell.yaml)
-    approach_time: float = 0.45      # s; the lift's profile (0.10 m in 0.45 s)
+    # the approach (session 22; 0: every hand placed at its grasp pose, sessions 1-21): each hand
+    # starts this far back along its approach axis, pre-shaped, and moves in a straight line to the
+    # grasp in approach_time (smoothstep), pushing whatever it meets, before the settle and the close
+    approach_distance: float = 0.10  # m: the cell's pre-grasp offset (config/cell.yaml pregrasp_offset_m)
+    approach_time: float = 0.45      # s: the lift's profile run backwards (0.10 m in 0.45 s)
 
     def validate(self) -> "TrialConfig":
         for k in ("timestep", "close_speed", "squeeze_time", "lift_height", "lift_time",
@@ -141,6 +141,8 @@ class TrialResult:
     # at the same moment, per finger: ((part label, normal force N), ...) of its contacts with
     # the object, by label (-1: a piece without one); what :func:`held_by_part` reads
     finger_part_forces: tuple = ((), ())
+    # how far the approach pushed the object (its COM, m) before the close (0 without one)
+    approach_push_m: float = 0.0
 
     @property
     def reason_code(self) -> int:
@@ -161,6 +163,7 @@ class DualTrialResult:
     rot_drift_rad: float = 0.0         # object rotation in hand a's frame, rad
     finger_parts: tuple = ()           # per hand (a, b), as TrialResult.finger_parts
     finger_part_forces: tuple = ()     # per hand (a, b), as TrialResult.finger_part_forces
+    approach_push_m: float = 0.0       # as TrialResult.approach_push_m
 
     @property
     def reason_code(self) -> int:
@@ -494,6 +497,7 @@ class _TrialScene:
         self.hands = [_HandIds.find(m, x) for x in _hand_suffixes(self.n_hands)]
         self._gripper_bodies = frozenset().union(*(h.bodies for h in self.hands))
         self._pen0 = 0.0
+        self._push = 0.0
         self.geom_part: dict = {}       # object geom id -> part label (set by _compile)
         self._squeeze_parts: list = [((), ()) for _ in self.hands]
         self._squeeze_forces: list = [((), ()) for _ in self.hands]
@@ -635,11 +639,14 @@ class _TrialScene:
         obj_z0 = float(d.xipos[self.b_obj][2])
         dt = cfg.timestep
 
+        self._push = 0.0
         if cfg.approach_distance > 0:       # the straight-line approach to the grasp poses
+            c0 = d.xipos[self.b_obj].copy()
             n_app = _steps(cfg.approach_time, dt)
             for i in range(n_app):
                 d.mocap_pos[mocap] = start + (P0 - start) * _smooth((i + 1) / n_app)
                 mujoco.mj_step(m, d)
+            self._push = float(np.linalg.norm(d.xipos[self.b_obj] - c0))
         # settle, then close: every hand's command ramps from its opening past fully closed
         # at close_speed (a pre-shaped jaw reaches the object sooner, at the same speed)
         mujoco.mj_step(m, d, _steps(cfg.settle_time, dt))
@@ -750,7 +757,7 @@ class TrialModel(_TrialScene):
         T = check_pose(T_obj_grasp, "T_obj_grasp")
         reason, touches, drift, rot, lift = self._simulate([T], seed, [width])
         return TrialResult(reason == "ok", all(touches[0]), drift, reason, lift, self._pen0, rot,
-                           self._squeeze_parts[0], self._squeeze_forces[0])
+                           self._squeeze_parts[0], self._squeeze_forces[0], self._push)
 
 
 @dataclass
@@ -765,7 +772,8 @@ class DualTrialModel(_TrialScene):
         Tb = check_pose(T_obj_grasp_b, "T_obj_grasp_b")
         reason, touches, drift, rot, lift = self._simulate([Ta, Tb], seed, widths)
         return DualTrialResult(reason == "ok", reason, all(touches[0]), all(touches[1]), drift,
-                               lift, self._pen0, rot, tuple(self._squeeze_parts), tuple(self._squeeze_forces))
+                               lift, self._pen0, rot, tuple(self._squeeze_parts), tuple(self._squeeze_forces),
+                               self._push)
 
 
 def _compile(obj, gripper: GripperModel, cfg: TrialConfig | None, cls):

@@ -141,6 +141,8 @@ def test_preshaped_jaw_starts_at_the_commanded_opening(gripper):
     assert r["preshape_preshaped_start_penetration_mm"] < 0.5, r
     # fully open, the finger links start 7 mm inside the walls: what the pre-shape avoids
     assert r["preshape_open_collision"] and r["preshape_open_start_penetration_mm"] > 5.0, r
+    # approaching from the pre-grasp (the judge's protocol), the pre-shaped jaw still holds
+    assert r["preshape_preshaped_approach_held"] and r["preshape_preshaped_approach_reason"] == "ok", r
 
 
 def test_opening_width_is_validated_and_maps_to_the_finger_stroke(gripper):

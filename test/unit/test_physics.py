@@ -258,23 +258,26 @@ def test_the_approach_from_the_pre_grasp_meets_what_is_in_the_way(gripper, box):
     the grasp: a jaw pre-shaped narrower than the part lands on it and never pinches it, where
     a hand placed at the grasp pose has the solver push its pads out of the box and holds."""
     T = pose([1, 0, 0], [0, 0, -1], [0, 0, 0.085])         # top-down across the 40 mm faces
-    app = TrialConfig(approach_distance=0.10)
+    app = TrialConfig()
+    assert app.approach_distance == pytest.approx(0.10)    # the default: the cell's pre-grasp offset
+    placed_cfg = TrialConfig(approach_distance=0.0)
     # a clear path (the jaw opened wider than the box): the same hold either way
     for w in (None, 0.045):
-        assert run_trial(box, T, gripper, seed=0, width=w).success
+        assert run_trial(box, T, gripper, seed=0, width=w, cfg=placed_cfg).success
         r = run_trial(box, T, gripper, seed=0, width=w, cfg=app)
         assert r.success and r.lift_m == pytest.approx(0.10, abs=0.01), r
     # pre-shaped to 30 mm on a 40 mm box: placed at the grasp it starts 5 mm inside each face
-    placed = run_trial(box, T, gripper, seed=0, width=0.030)
+    placed = run_trial(box, T, gripper, seed=0, width=0.030, cfg=placed_cfg)
     assert placed.start_penetration_m > 0.004 and placed.success
     r = run_trial(box, T, gripper, seed=0, width=0.030, cfg=app)
     assert not r.success and r.lift_m < 0.01, r
+    assert placed.approach_push_m == 0.0 < r.approach_push_m              # the approach met the box
     # the dual trial approaches with both hands
     from grasp_nodes.physics.mujoco_trial import run_dual_trial
     bar = box_object((0.04, 0.24, 0.06))
     Ta = pose([1, 0, 0], [0, 0, -1], [0, 0.07, 0.045])
     Tb = pose([1, 0, 0], [0, 0, -1], [0, -0.07, 0.045])
-    assert run_dual_trial(bar, Ta, Tb, gripper, seed=0, widths=(0.045, 0.030)).success
+    assert run_dual_trial(bar, Ta, Tb, gripper, seed=0, cfg=placed_cfg, widths=(0.045, 0.030)).success
     assert run_dual_trial(bar, Ta, Tb, gripper, seed=0, cfg=app, widths=(0.045, 0.045)).success
     assert not run_dual_trial(bar, Ta, Tb, gripper, seed=0, cfg=app, widths=(0.045, 0.030)).success
     for bad in (-0.01, 0.6, float("nan")):
