@@ -129,6 +129,13 @@ def methods_for(mode: str) -> tuple[str, ...]:
 PART_RULE = "squeeze_force_share_0.5"
 
 
+def judge_approach_m() -> float:
+    """How far back along its approach every hand of the judge starts (docs/judge.md, "The
+    approach"; 0 = placed at the grasp, sessions 1-21); recorded beside the part rule."""
+    from ..physics.mujoco_trial import TrialConfig
+    return float(TrialConfig().approach_distance)
+
+
 @dataclass
 class Outcome:
     success: bool = False        # lifted and held in the MuJoCo trial AND held by the part (part_force)
@@ -536,7 +543,8 @@ def _oracle(scene, mode: str, category: str, text: str) -> dict:
     # the found grasp (pair) in the sensitivity table's worlds: a lower bound of the ceiling there
     worlds = {k: bool(r["success"]) and rerun_found(scene, mode, r, cfg) for k, cfg in world_variations().items()}
     return {"success": bool(r["success"]), "part": part, "reason": r["reason"], "wall_s": r["wall_s"],
-            "level": r["level"], "trials": int(r["trials"]), "worlds": worlds, "part_rule": PART_RULE}
+            "level": r["level"], "trials": int(r["trials"]), "worlds": worlds, "part_rule": PART_RULE,
+            "approach_m": judge_approach_m()}
 
 
 # ------------------------------------------------------------------------- the run
@@ -640,6 +648,7 @@ def summarise(trials: list[dict], single_methods=None, dual_methods=None) -> dic
         out[f"{mode}_per_object"] = per_obj
         out[f"{mode}_parse_correct"] = round(float(np.mean([t["parsed_object"] == t["category"] for t in rows])), 3)
     out["part_rule"] = PART_RULE
+    out["judge_approach_m"] = judge_approach_m()
     out["goal_single_gsr"], out["goal_dual_gsr"], out["goal_cfr"] = 0.90, 0.85, 0.97
     out["paper_real_robot_gsr_single"], out["paper_real_robot_gsr_dual"] = 0.876, 0.767
     return out
@@ -695,6 +704,12 @@ def kept_rows(path, modes=("single",)) -> tuple[list[dict], dict]:
     if stale:
         raise ValueError(f"{path}: {stale} oracles were judged by another part rule than {PART_RULE!r}: "
                          "run the full bench (without --single-only / --keep-oracle) first")
+    a = judge_approach_m()
+    stale = sum(float(oracle[k].get("approach_m", 0.0)) != a for k in need)      # none recorded: placed
+    if stale:
+        raise ValueError(f"{path}: {stale} oracles were judged with another approach than {a} m "
+                         "(docs/judge.md, \"The approach\"): run the full bench (without --single-only / "
+                         "--keep-oracle) first")
     return dual, oracle
 
 

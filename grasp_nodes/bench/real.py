@@ -328,7 +328,8 @@ def run(quick: bool = False, root=None, log=lambda s: print(s, flush=True)) -> d
         json.dump(rows, fh, indent=0)
     return {"methods": list(METHODS), "scenes_per_mesh": 1 if quick else SCENES_PER_MESH, "seed_base": SEED_BASE,
             "workers": 1, "planner_config": PlannerConfig.from_cell().__dict__, "realset_load_s": round(load_s, 1),
-            **summarise(rows), "trials_wall_s": round(time.perf_counter() - t0, 1),
+            **summarise(rows), "part_rule": paper.PART_RULE, "judge_approach_m": paper.judge_approach_m(),
+            "trials_wall_s": round(time.perf_counter() - t0, 1),
             "validation_only": "real meshes (grasp_nodes.realset): never trained or calibrated on"}
 
 

@@ -50,7 +50,7 @@ def test_summary_rates_stages_and_tables():
     assert s["single_cfr_executed_unconstrained"] == 1.0
     assert s["single_per_object"]["mug"]["ours"] == {"gsr": 0.5, "lifted": 1.0, "cfr": 1.0, "part_force": 0.5,
                                                      "part_hit": 0.5, "gsr_by_part_rays": 0.5, "n": 2}
-    assert s["part_rule"] == "squeeze_force_share_0.5"
+    assert s["part_rule"] == "squeeze_force_share_0.5" and s["judge_approach_m"] == 0.10
     assert s["dual_gsr_ours"] == 1.0 and s["dual_gsr_fps_knn"] == 0.0
     assert s["goal_single_gsr"] == 0.9 and s["goal_dual_gsr"] == 0.85
     # a subset of methods (bench ablations) summarises only those
@@ -153,18 +153,26 @@ def test_single_only_refresh_keeps_a_full_runs_dual_rows_and_oracles(tmp_path):
     """`bench paper --single-only`: the dual-arm rows and the single-arm oracles come from a
     full run's trials file; a file that is not one is refused with the reason."""
     import json
-    from grasp_nodes.bench.paper import DUAL, PART_RULE, SINGLE, kept_rows, scene_seed
+    from grasp_nodes.bench.paper import DUAL, PART_RULE, SINGLE, judge_approach_m, kept_rows, scene_seed
+    A = judge_approach_m()
+    assert A == pytest.approx(0.10)
     rows = [{"mode": "single", "category": c, "seed": scene_seed(c, i),
-             "oracle": {"success": i % 2 == 0, "part_rule": PART_RULE}} for c in SINGLE for i in range(30)]
+             "oracle": {"success": i % 2 == 0, "part_rule": PART_RULE, "approach_m": A}}
+            for c in SINGLE for i in range(30)]
     rows += [{"mode": "dual", "category": c, "seed": scene_seed(c, i), "ours": {}} for c in DUAL for i in range(30)]
     p = tmp_path / "paper_trials.json"
     p.write_text(json.dumps(rows))
     dual, oracle = kept_rows(p)
     assert len(dual) == 30 * len(DUAL) and all(r["mode"] == "dual" for r in dual)
-    assert oracle[("mug", scene_seed("mug", 2))] == {"success": True, "part_rule": PART_RULE}
+    assert oracle[("mug", scene_seed("mug", 2))] == {"success": True, "part_rule": PART_RULE, "approach_m": A}
     # an oracle judged by another part rule (the ray grid of sessions 1-20) is not kept
     p.write_text(json.dumps([{**r, "oracle": {"success": True}} if r["mode"] == "single" else r for r in rows]))
     with pytest.raises(ValueError, match="another part rule"):
+        kept_rows(p)
+    # nor one judged with the hands placed at the grasp (sessions 1-21: no approach recorded)
+    p.write_text(json.dumps([{**r, "oracle": {"success": True, "part_rule": PART_RULE}} if r["mode"] == "single"
+                             else r for r in rows]))
+    with pytest.raises(ValueError, match="another approach"):
         kept_rows(p)
     p.write_text(json.dumps(rows))
     p.write_text(json.dumps(rows[:-1]))                      # a dual row short: not a full run
@@ -178,7 +186,8 @@ def test_single_only_refresh_keeps_a_full_runs_dual_rows_and_oracles(tmp_path):
     p.write_text(json.dumps(rows[:-1] + [{**rows[-1], "oracle": {"success": False}}]))
     with pytest.raises(ValueError, match="oracles 211 of 330"):
         kept_rows(p, ("single", "dual"))
-    full = [{**r, "oracle": r.get("oracle", {"success": True, "k": r["seed"], "part_rule": PART_RULE})} for r in rows]
+    full = [{**r, "oracle": r.get("oracle", {"success": True, "k": r["seed"], "part_rule": PART_RULE, "approach_m": A})}
+            for r in rows]
     p.write_text(json.dumps(full))
     _, both = kept_rows(p, ("single", "dual"))
     assert len(both) == 30 * (len(SINGLE) + len(DUAL)) and both[("pot", scene_seed("pot", 3))]["k"] == scene_seed("pot", 3)
