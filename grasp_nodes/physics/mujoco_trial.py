@@ -197,13 +197,13 @@ def held_by_part(result, label: int | None) -> bool:
     return True
 
 
-
 def judge_verdict(result, label: int | None) -> str:
     """The judge's verdict on a trial result: its physics reason when it did not hold, else
     ``ok`` when :func:`held_by_part` (``label``) and ``off_part`` when not."""
     if not result.success:
         return result.reason
     return "ok" if held_by_part(result, label) else "off_part"
+
 
 def _fmt(a) -> str:
     return " ".join(f"{float(x):.9g}" for x in np.ravel(a))
